@@ -1,0 +1,54 @@
+# papa-analysis — every target creates the virtual environment first when it is missing or
+# older than the lock file, so `make report` and `make test` work on a fresh clone.
+SHELL := /bin/bash
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+JOBS ?= 2
+REPORT_DATA ?= reports/default-study/data
+REPORT_SEED ?= 2019
+
+.DEFAULT_GOAL := help
+.PHONY: help install test lint format report simulate bench notebooks lock clean
+
+help: ## list every target with one line each
+	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-10s %s\n", $$1, $$2}'
+
+$(STAMP): requirements.lock pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --no-deps --require-hashes -r requirements.lock
+	$(BIN)/python -m pip install --quiet --no-deps -e .
+	touch $(STAMP)
+
+install: $(STAMP) ## create or refresh .venv from requirements.lock (the CLI is then .venv/bin/papa)
+
+test: $(STAMP) ## run every test (unit, reference values, notebooks) on 2 cores
+	$(BIN)/python -m pytest -n $(JOBS) -q
+
+lint: $(STAMP) ## ruff format check and lint
+	$(BIN)/ruff format --check .
+	$(BIN)/ruff check .
+
+format: $(STAMP) ## apply ruff formatting and safe fixes
+	$(BIN)/ruff format .
+	$(BIN)/ruff check --fix .
+
+report: $(STAMP) ## simulate the default study (cached) and write the report under reports/
+	$(BIN)/papa report-default --data $(REPORT_DATA) --seed $(REPORT_SEED)
+
+bench: $(STAMP) ## run every benchmark script and print figures beside their baselines
+	@for b in benchmarks/bench_*.py; do echo "== $$b"; $(BIN)/python $$b || exit 1; done
+
+notebooks: $(STAMP) ## open Jupyter Lab on the notebooks
+	$(BIN)/python -m jupyter lab notebooks/
+
+lock: ## re-resolve requirements.lock from pyproject.toml (needs network to the package index)
+	rm -rf .lock-venv && $(PYTHON) -m venv .lock-venv
+	.lock-venv/bin/python -m pip install --quiet --upgrade pip pip-tools
+	.lock-venv/bin/pip-compile --quiet --generate-hashes --allow-unsafe --extra dev \
+		--strip-extras --output-file requirements.lock pyproject.toml
+	rm -rf .lock-venv
+
+clean: ## remove the environment, caches and generated reports
+	rm -rf $(VENV) .pytest_cache .ruff_cache reports/*/ build *.egg-info

@@ -1,0 +1,19 @@
+"""Exceptions raised by papa-analysis.
+
+Every error a user can cause derives from :class:`PapaError`, so the command line can print
+it as one clear message instead of a traceback.
+"""
+
+from __future__ import annotations
+
+
+class PapaError(Exception):
+    """Base class of every error caused by input a user gave."""
+
+
+class InputError(PapaError, ValueError):
+    """A function argument (a table, an array, an option) is not what it must be."""
+
+
+class NotIdentifiableError(PapaError):
+    """The data cannot determine a requested quantity (e.g. no passes to cluster)."""

@@ -1,0 +1,452 @@
+"""Vectorised checks of tables against their Table Schema.
+
+Two stages. :func:`coerce_table` runs on each file's rows alone (so row numbers are the file's
+own), turns raw columns into the schema's types and checks per-value constraints.
+:func:`check_keys` and :func:`check_frames` then run on the concatenated table (primary keys,
+foreign keys, time order, plausible positions) and report rows back in their own files through
+an :class:`Origin`. Checks look at unique values where they can, so a ten-million-row frames
+table costs a few passes over its columns, not a Python loop over rows.
+"""
+
+from __future__ import annotations
+
+import difflib
+import re
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from papa_analysis.geometry import TaskGeometry
+from papa_analysis.io.problems import SHOW_ROWS, Problem, row_problem
+from papa_analysis.schema import FieldSpec, TableSchema
+
+TRUE_VALUES = frozenset({"true", "True", "TRUE", "1"})
+FALSE_VALUES = frozenset({"false", "False", "FALSE", "0"})
+#: Columns stored as pandas categoricals in memory: few distinct values, many rows.
+CATEGORICAL_TABLES = frozenset({"frames"})
+#: How far (m) outside the table top a tracked position may plausibly be (hands above the
+#: edge, a disc dropped at the rim); beyond it a unit mistake is more likely than a real pose.
+POSITION_MARGIN_M = 0.5
+
+
+@dataclass(frozen=True)
+class Origin:
+    """Which file each row of a concatenated table came from."""
+
+    files: tuple[str, ...]
+    starts: np.ndarray  # first global row of each file, ascending
+
+    @classmethod
+    def single(cls, file: str) -> Origin:
+        """All rows from one file."""
+        return cls((file,), np.array([0]))
+
+    def locate(
+        self,
+        table: str,
+        column: str | None,
+        bad: np.ndarray,
+        message: str,
+        values: np.ndarray | None = None,
+    ) -> Problem | None:
+        """A problem for the rows in mask ``bad``, numbered within the first bad row's file."""
+        positions = np.flatnonzero(bad)
+        if positions.size == 0:
+            return None
+        which = np.searchsorted(self.starts, positions, side="right") - 1
+        in_first = positions[which == which[0]]
+        local = in_first[:SHOW_ROWS] - self.starts[which[0]]
+        value = None
+        if values is not None:
+            v = values[positions[0]]
+            value = repr(v.item() if isinstance(v, np.generic) else v)
+        files_hit = np.unique(which)
+        if files_hit.size > 1:
+            message += f" (rows in {files_hit.size} files; rows shown are from the first)"
+        return Problem(
+            table,
+            self.files[which[0]],
+            message,
+            column,
+            tuple(int(r) + 1 for r in local),
+            int(positions.size),
+            value,
+        )
+
+
+def close_matches(name: str, candidates: Sequence[str]) -> str:
+    """``" (did you mean 'x'?)"`` when a candidate is close to ``name``, else ``""``."""
+    hits = difflib.get_close_matches(name, list(candidates), n=3, cutoff=0.6)
+    if not hits:
+        hits = [c for c in candidates if c.lower() == name.lower().strip()]
+    return f" (did you mean {', '.join(repr(h) for h in hits)}?)" if hits else ""
+
+
+def check_columns(df: pd.DataFrame, schema: TableSchema, file: str) -> list[Problem]:
+    """Missing required columns (with close names) and unknown extra columns (warnings)."""
+    problems = []
+    present = [str(c) for c in df.columns]
+    for name in schema.required:
+        if name not in present:
+            problems.append(
+                Problem(
+                    schema.name,
+                    file,
+                    f"required column is missing{close_matches(name, present)}; "
+                    f"the table has {present}",
+                    name,
+                )
+            )
+    for name in present:
+        if name not in schema.field_names:
+            problems.append(
+                Problem(
+                    schema.name,
+                    file,
+                    "column is not in the schema; it is kept but no analysis reads it"
+                    f"{close_matches(name, schema.field_names)}",
+                    name,
+                    severity="warning",
+                )
+            )
+    return problems
+
+
+def coerce_table(
+    df: pd.DataFrame, schema: TableSchema, file: str
+) -> tuple[pd.DataFrame, list[Problem]]:
+    """Convert ``df``'s schema columns to their types and check per-value constraints.
+
+    Returns the converted table (unknown columns kept as they are) and the problems found.
+    Missing optional columns are added, all missing, so every table has every schema column.
+    """
+    problems = check_columns(df, schema, file)
+    out = {}
+    n = len(df)
+    for spec in schema.fields:
+        if spec.name not in df.columns:
+            if spec.required:
+                continue
+            out[spec.name] = _empty_column(spec, n, schema.name)
+            continue
+        column, type_problem = _coerce(df[spec.name], spec, schema, file)
+        if type_problem is not None:
+            problems.append(type_problem)
+        problems.extend(_value_problems(column, spec, schema, file))
+        out[spec.name] = column
+    for name in df.columns:
+        if name not in out and name not in schema.field_names:
+            out[name] = df[name]
+    return pd.DataFrame(out, index=pd.RangeIndex(n)), problems
+
+
+def _empty_column(spec: FieldSpec, n: int, table: str) -> pd.Series:
+    dtype = {"number": "float64", "integer": "Int64", "boolean": "boolean"}.get(spec.type)
+    if dtype is None:
+        dtype = "category" if table in CATEGORICAL_TABLES else "string"
+    return pd.Series(pd.array([pd.NA] * n if dtype != "float64" else [np.nan] * n, dtype=dtype))
+
+
+def _is_missing_text(raw: pd.Series, missing: Sequence[str]) -> np.ndarray:
+    return (raw.isna() | raw.isin(list(missing))).to_numpy()
+
+
+def _coerce(
+    raw: pd.Series, spec: FieldSpec, schema: TableSchema, file: str
+) -> tuple[pd.Series, Problem | None]:
+    """One column to its schema type; the problem lists values that are not of the type."""
+    textual = raw.dtype == object or isinstance(raw.dtype, pd.StringDtype | pd.CategoricalDtype)
+    kind = spec.type
+    if kind == "string":
+        if not textual and len(raw) and not raw.isna().all():
+            return raw, Problem(
+                schema.name,
+                file,
+                f"expected text ({spec.description.rstrip('.')}), got a {raw.dtype} column",
+                spec.name,
+            )
+        values = raw.astype("category" if schema.name in CATEGORICAL_TABLES else "string")
+        if isinstance(values.dtype, pd.CategoricalDtype):
+            keep = [c for c in values.cat.categories if c not in schema.missing_values]
+            values = values.cat.set_categories(keep)
+        else:
+            values = values.mask(values.isin(list(schema.missing_values)))
+        return values, None
+    if kind in ("number", "integer"):
+        if textual:
+            missing = _is_missing_text(raw, schema.missing_values)
+            text = raw.astype("string").str.strip()
+            numbers = pd.to_numeric(text.mask(missing), errors="coerce")
+            bad = numbers.isna().to_numpy() & ~missing
+            hint = ""
+            if bad.any() and text[bad].str.fullmatch(r"-?\d+,\d+").any():
+                hint = " (decimal commas? use '.' as decimal mark)"
+            problem = row_problem(
+                schema.name, file, spec.name, bad, raw.to_numpy(), f"expected a number{hint}"
+            )
+            values = numbers.astype("float64")
+        elif pd.api.types.is_bool_dtype(raw.dtype) or not pd.api.types.is_numeric_dtype(raw.dtype):
+            return raw, Problem(
+                schema.name, file, f"expected a number, got a {raw.dtype} column", spec.name
+            )
+        else:
+            values, problem = raw.astype("float64"), None
+        if kind == "integer":
+            arr = values.to_numpy()
+            frac = np.isfinite(arr) & (arr != np.round(arr))
+            frac_problem = row_problem(
+                schema.name, file, spec.name, frac, arr, "expected a whole number"
+            )
+            problem = problem or frac_problem
+            values = values.where(~frac)
+            values = (
+                values.astype("int64")
+                if not values.isna().any()
+                else values.round().astype("Int64")
+            )
+        return values, problem
+    if kind == "boolean":
+        if pd.api.types.is_bool_dtype(raw.dtype):
+            return raw.astype("boolean"), None
+        text = raw.astype("string")
+        missing = _is_missing_text(raw, schema.missing_values)
+        truthy = text.isin(list(TRUE_VALUES)).fillna(False).to_numpy()
+        falsy = text.isin(list(FALSE_VALUES)).fillna(False).to_numpy()
+        bad = ~(truthy | falsy | missing)
+        values = pd.Series(pd.array(np.where(truthy, True, False), dtype="boolean"))
+        values[missing] = pd.NA
+        return values, row_problem(
+            schema.name, file, spec.name, bad, raw.to_numpy(), "expected true or false"
+        )
+    raise NotImplementedError(f"schema type {kind!r} of {schema.name}.{spec.name} is not supported")
+
+
+def _value_problems(
+    values: pd.Series, spec: FieldSpec, schema: TableSchema, file: str
+) -> list[Problem]:
+    problems: list[Problem | None] = []
+    isna = values.isna().to_numpy()
+    if spec.required:
+        problems.append(
+            row_problem(
+                schema.name, file, spec.name, isna, None, "missing value in a required field"
+            )
+        )
+    if spec.enum is not None or spec.pattern is not None:
+        allowed = _allowed_mask(values, spec)
+        if allowed is not None:
+            what = (
+                f"one of {list(spec.enum)}"
+                if spec.enum is not None
+                else f"text matching {spec.pattern!r}"
+            )
+            problems.append(
+                row_problem(
+                    schema.name,
+                    file,
+                    spec.name,
+                    ~allowed & ~isna,
+                    values.to_numpy(),
+                    f"expected {what}",
+                )
+            )
+    if spec.type in ("number", "integer"):
+        arr = values.to_numpy(dtype="float64", na_value=np.nan)
+        if spec.type == "number":
+            problems.append(
+                row_problem(
+                    schema.name, file, spec.name, np.isinf(arr), arr, "expected a finite number"
+                )
+            )
+        unit = f" {spec.unit}" if spec.unit else ""
+        if spec.minimum is not None:
+            problems.append(
+                row_problem(
+                    schema.name,
+                    file,
+                    spec.name,
+                    arr < spec.minimum,
+                    arr,
+                    f"expected at least {spec.minimum}{unit}",
+                )
+            )
+        if spec.maximum is not None:
+            problems.append(
+                row_problem(
+                    schema.name,
+                    file,
+                    spec.name,
+                    arr > spec.maximum,
+                    arr,
+                    f"expected at most {spec.maximum}{unit}",
+                )
+            )
+    return [p for p in problems if p is not None]
+
+
+def _allowed_mask(values: pd.Series, spec: FieldSpec) -> np.ndarray | None:
+    """Which rows hold an allowed value, judged once per distinct value."""
+    if isinstance(values.dtype, pd.CategoricalDtype):
+        uniques = np.asarray(values.cat.categories, dtype=object)
+    else:
+        uniques = pd.unique(values.dropna().to_numpy(dtype=object))
+    if len(uniques) == 0:
+        return None
+    if spec.enum is not None:
+        ok = np.array([u in spec.enum for u in uniques], dtype=bool)
+    else:
+        rx = re.compile(spec.pattern)  # type: ignore[arg-type]
+        ok = np.array([isinstance(u, str) and rx.fullmatch(u) is not None for u in uniques])
+    good = set(uniques[ok].tolist())
+    return values.isin(list(good)).to_numpy()
+
+
+def check_keys(
+    tables: Mapping[str, pd.DataFrame], schema: TableSchema, origin: Origin
+) -> list[Problem]:
+    """Primary key, unique fields and foreign keys of one table against the others."""
+    df = tables[schema.name]
+    problems: list[Problem | None] = []
+    pk = [c for c in schema.primary_key if c in df.columns]
+    if pk and len(pk) == len(schema.primary_key) and schema.name != "frames":
+        # frames' key is implied by strictly increasing time (check_frames), far cheaper
+        dup = df.duplicated(pk, keep="first").to_numpy()
+        problems.append(
+            origin.locate(
+                schema.name,
+                ",".join(pk),
+                dup,
+                f"duplicate primary key {tuple(pk)}",
+                _key_repr(df, pk, dup),
+            )
+        )
+    for spec in schema.fields:
+        if spec.unique and spec.name in df.columns and [spec.name] != pk:
+            dup = df.duplicated([spec.name]).to_numpy()
+            problems.append(
+                origin.locate(
+                    schema.name,
+                    spec.name,
+                    dup,
+                    "duplicate value in a unique field",
+                    df[spec.name].to_numpy(),
+                )
+            )
+    for fk in schema.foreign_keys:
+        target = tables.get(fk.resource)
+        if target is None or not set(fk.fields) <= set(df.columns):
+            continue
+        if not set(fk.ref_fields) <= set(target.columns):
+            continue
+        bad = _dangling(df, list(fk.fields), target, list(fk.ref_fields))
+        problems.append(
+            origin.locate(
+                schema.name,
+                ",".join(fk.fields),
+                bad,
+                f"no matching row in table {fk.resource!r} ({', '.join(fk.ref_fields)})",
+                _key_repr(df, list(fk.fields), bad),
+            )
+        )
+    return [p for p in problems if p is not None]
+
+
+def _key_repr(df: pd.DataFrame, cols: list[str], bad: np.ndarray) -> np.ndarray | None:
+    if not bad.any():
+        return None
+    out = np.empty(len(df), dtype=object)
+    first = int(np.flatnonzero(bad)[0])
+    out[first] = tuple(_plain(df[c].iloc[first]) for c in cols)
+    return out
+
+
+def _plain(v: object) -> object:
+    return v.item() if isinstance(v, np.generic) else v
+
+
+def _dangling(
+    df: pd.DataFrame, cols: list[str], target: pd.DataFrame, ref: list[str]
+) -> np.ndarray:
+    """Rows of ``df`` whose key is absent from ``target``; joins distinct keys only."""
+    keys = df[cols].astype(object)
+    has_na = keys.isna().any(axis=1).to_numpy()
+    codes, uniques = (
+        pd.factorize(pd.MultiIndex.from_frame(keys))
+        if len(cols) > 1
+        else pd.factorize(keys[cols[0]])
+    )
+    if len(cols) > 1:
+        known = pd.MultiIndex.from_frame(target[ref].astype(object))
+        present = uniques.isin(known)
+    else:
+        present = pd.Index(uniques).isin(target[ref[0]].astype(object))
+    ok = np.ones(len(df), dtype=bool)
+    valid = codes >= 0
+    ok[valid] = present[codes[valid]]
+    return ~ok & ~has_na
+
+
+def check_frames(frames: pd.DataFrame, geometry: TaskGeometry, origin: Origin) -> list[Problem]:
+    """Time strictly increasing per trial and point; positions plausibly in metres."""
+    problems: list[Problem | None] = []
+    keys = ["session_id", "block", "trial", "point"]
+    if not {*keys, "time"} <= set(frames.columns) or frames.empty:
+        return []
+    group = _group_codes(frames, keys)
+    time = frames["time"].to_numpy(dtype="float64", na_value=np.nan)
+    order = np.argsort(group, kind="stable")
+    g, t = group[order], time[order]
+    same = np.zeros(len(g), dtype=bool)
+    same[1:] = g[1:] == g[:-1]
+    bad_sorted = np.zeros(len(g), dtype=bool)
+    bad_sorted[1:] = same[1:] & ~(t[1:] > t[:-1])
+    bad = np.zeros(len(g), dtype=bool)
+    bad[order[bad_sorted]] = True
+    problems.append(
+        origin.locate(
+            "frames",
+            "time",
+            bad,
+            "time does not increase within its trial and point (a repeated or earlier time stamp)",
+            time,
+        )
+    )
+    for axis, size in (("x", geometry.table_length_m), ("y", geometry.table_width_m)):
+        if axis not in frames.columns:
+            continue
+        v = frames[axis].to_numpy(dtype="float64", na_value=np.nan)
+        outside = (v < -POSITION_MARGIN_M) | (v > size + POSITION_MARGIN_M)
+        if outside.any():
+            problems.append(
+                origin.locate(
+                    "frames",
+                    axis,
+                    outside,
+                    f"position far outside the table (expected metres within "
+                    f"{-POSITION_MARGIN_M} to {size + POSITION_MARGIN_M}){_unit_hint(v, size)}",
+                    v,
+                )
+            )
+    return [p for p in problems if p is not None]
+
+
+def _group_codes(df: pd.DataFrame, keys: list[str]) -> np.ndarray:
+    codes = np.zeros(len(df), dtype=np.int64)
+    for key in keys:
+        c, uniques = pd.factorize(df[key], use_na_sentinel=False)
+        codes = codes * (len(uniques) + 1) + c
+    return codes
+
+
+def _unit_hint(values: np.ndarray, size: float) -> str:
+    finite = np.abs(values[np.isfinite(values)])
+    if finite.size == 0:
+        return ""
+    top = float(np.quantile(finite, 0.99))
+    if 20 * size < top <= 200 * size:
+        return "; the values look like centimetres: set the import's units to cm"
+    if 200 * size < top <= 2000 * size:
+        return "; the values look like millimetres: set the import's units to mm"
+    return ""

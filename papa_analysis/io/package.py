@@ -1,0 +1,138 @@
+"""The dataset descriptor ``datapackage.json``: reading, checking and writing it."""
+
+from __future__ import annotations
+
+import json
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import jsonschema
+
+from papa_analysis.errors import InputError
+from papa_analysis.geometry import TaskGeometry
+from papa_analysis.io.dataset import DatasetMeta
+from papa_analysis.io.problems import Problem
+from papa_analysis.schema import OPTIONAL_TABLES, TABLES, dataset_profile, schema_version
+
+DESCRIPTOR = "datapackage.json"
+#: Frames are partitioned by session: ``frames/session_id=<id>.<ext>``.
+PARTITION_RE = re.compile(r"session_id=([^/\\]+)\.(parquet|csv)$")
+
+
+@dataclass(frozen=True)
+class Resource:
+    """One table of a dataset: its files and their format."""
+
+    name: str
+    paths: tuple[str, ...]
+    format: str
+
+    def session_of(self, rel: str) -> str | None:
+        """The session a partition file holds, from its name (``None`` if not partitioned)."""
+        m = PARTITION_RE.search(rel)
+        return m.group(1) if m else None
+
+
+@dataclass(frozen=True)
+class Descriptor:
+    """A parsed ``datapackage.json``."""
+
+    meta: DatasetMeta
+    resources: dict[str, Resource]
+
+
+def read_descriptor(folder: Path) -> tuple[Descriptor | None, list[Problem]]:
+    """Parse and check ``folder/datapackage.json``; ``None`` when it cannot be used."""
+    path = folder / DESCRIPTOR
+    if not folder.is_dir():
+        return None, [Problem("datapackage", str(folder), "dataset folder does not exist")]
+    if not path.is_file():
+        return None, [
+            Problem(
+                "datapackage",
+                DESCRIPTOR,
+                "missing: a dataset folder needs a datapackage.json naming its tables",
+            )
+        ]
+    try:
+        raw = json.loads(path.read_text(encoding="utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+        return None, [Problem("datapackage", DESCRIPTOR, f"not valid JSON: {exc}")]
+    validator = jsonschema.Draft202012Validator(dataset_profile())
+    problems = [
+        Problem(
+            "datapackage",
+            DESCRIPTOR,
+            f"at {'/'.join(str(p) for p in err.absolute_path) or '(top level)'}: {err.message}",
+        )
+        for err in sorted(validator.iter_errors(raw), key=lambda e: list(e.absolute_path))
+    ]
+    if problems:
+        return None, problems
+    papa = raw["papa"]
+    if papa["schema_version"].split(".")[0] != schema_version().split(".")[0]:
+        return None, [
+            Problem(
+                "datapackage",
+                DESCRIPTOR,
+                f"schema version {papa['schema_version']} is not readable by this "
+                f"papa-analysis (schema {schema_version()})",
+            )
+        ]
+    try:
+        geometry = TaskGeometry.from_dict(papa["geometry"], where=f"{DESCRIPTOR} papa.geometry")
+    except InputError as exc:
+        return None, [Problem("datapackage", DESCRIPTOR, str(exc))]
+    meta = DatasetMeta(
+        name=raw["name"],
+        geometry=geometry,
+        nominal_rate_hz=float(papa["sampling"]["nominal_rate_hz"]),
+        evenly_spaced=bool(papa["sampling"].get("evenly_spaced", False)),
+        simulated=bool(papa["simulated"]),
+        provenance=dict(papa.get("provenance", {})),
+        schema_version=papa["schema_version"],
+    )
+    resources: dict[str, Resource] = {}
+    for res in raw["resources"]:
+        name = res["name"]
+        if name in resources:
+            problems.append(Problem("datapackage", DESCRIPTOR, f"table {name!r} is listed twice"))
+        paths = (res["path"],) if isinstance(res["path"], str) else tuple(res["path"])
+        for rel in paths:
+            if Path(rel).is_absolute() or ".." in Path(rel).parts:
+                problems.append(
+                    Problem(
+                        "datapackage",
+                        DESCRIPTOR,
+                        f"table {name!r}: path {rel!r} must stay inside the folder",
+                    )
+                )
+        resources[name] = Resource(name, paths, res["format"])
+    for name in TABLES:
+        if name not in resources and name not in OPTIONAL_TABLES:
+            problems.append(
+                Problem(name, DESCRIPTOR, "required table is not listed in datapackage.json")
+            )
+    return (None if problems else Descriptor(meta, resources)), problems
+
+
+def descriptor_json(
+    meta: DatasetMeta, resources: dict[str, Resource], schemas: dict[str, dict[str, Any]]
+) -> dict[str, Any]:
+    """The ``datapackage.json`` content for a dataset (table schemas embedded inline)."""
+    return {
+        "name": meta.name,
+        "profile": "papa-dataset",
+        "resources": [
+            {
+                "name": r.name,
+                "path": list(r.paths) if len(r.paths) > 1 or r.name == "frames" else r.paths[0],
+                "format": r.format,
+                "schema": schemas[r.name],
+            }
+            for r in resources.values()
+        ],
+        "papa": meta.to_dict(),
+    }

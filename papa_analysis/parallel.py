@@ -1,0 +1,120 @@
+"""One executor for every embarrassingly parallel loop (simulation, pairwise EMD, fits).
+
+``parallel_map`` runs a picklable function over items in local worker processes, or on any
+object with the ``concurrent.futures.Executor`` interface — a ``dask.distributed.Client``
+qualifies — and always returns results in input order, so the outcome never depends on the
+number of workers. ``spawn_seeds`` derives independent random streams from one seed, one per
+task, for the same reason.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Iterable, Sequence
+from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
+from typing import Any, TypeVar
+
+import numpy as np
+from tqdm.auto import tqdm
+
+from papa_analysis.errors import InputError
+
+T = TypeVar("T")
+R = TypeVar("R")
+
+
+def default_jobs() -> int:
+    """Number of CPU cores this process may use."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
+
+
+def spawn_seeds(seed: int | np.random.SeedSequence | None, n: int) -> list[np.random.SeedSequence]:
+    """Return ``n`` independent seed sequences derived from ``seed``.
+
+    Parameters
+    ----------
+    seed : int, SeedSequence or None
+        The root seed. ``None`` draws fresh entropy (not reproducible).
+    n : int
+        How many child streams.
+
+    Returns
+    -------
+    list of numpy.random.SeedSequence
+        Child ``i`` depends only on ``seed`` and ``i``.
+
+    Examples
+    --------
+    >>> a, b = spawn_seeds(1, 2)
+    >>> np.random.default_rng(a).integers(10**6) != np.random.default_rng(b).integers(10**6)
+    True
+    """
+    if n < 0:
+        raise InputError(f"spawn_seeds: n must be >= 0, got {n}")
+    root = seed if isinstance(seed, np.random.SeedSequence) else np.random.SeedSequence(seed)
+    return root.spawn(n)
+
+
+def parallel_map(
+    func: Callable[[T], R],
+    items: Iterable[T],
+    *,
+    jobs: int | None = None,
+    executor: Executor | Any | None = None,
+    progress: str | None = None,
+) -> list[R]:
+    """Apply ``func`` to every item, in parallel, keeping input order.
+
+    Parameters
+    ----------
+    func : callable
+        A module-level (picklable) function of one argument.
+    items : iterable
+        The inputs.
+    jobs : int, optional
+        Worker processes for the local pool; default all cores. ``1`` runs in this process
+        (no pickling, easiest to debug).
+    executor : Executor or dask.distributed.Client, optional
+        Run on this executor instead of a local pool (``jobs`` is then ignored).
+    progress : str, optional
+        Show a progress bar with this label.
+
+    Returns
+    -------
+    list
+        ``[func(item) for item in items]``, in the order of ``items``.
+    """
+    work: Sequence[T] = list(items)
+    bar = tqdm(total=len(work), desc=progress, disable=progress is None, leave=False)
+    try:
+        if executor is None:
+            n_jobs = default_jobs() if jobs is None else jobs
+            if n_jobs < 1:
+                raise InputError(f"parallel_map: jobs must be >= 1, got {n_jobs}")
+            if n_jobs == 1 or len(work) <= 1:
+                results = []
+                for item in work:
+                    results.append(func(item))
+                    bar.update()
+                return results
+            with ProcessPoolExecutor(max_workers=min(n_jobs, len(work))) as pool:
+                return _collect(pool, func, work, bar)
+        return _collect(executor, func, work, bar)
+    finally:
+        bar.close()
+
+
+def _collect(executor: Any, func: Callable[[T], R], work: Sequence[T], bar: tqdm) -> list[R]:
+    if hasattr(executor, "gather"):  # a dask.distributed.Client: its futures are not stdlib ones
+        results = executor.gather(executor.map(func, work, pure=False))
+        bar.update(len(work))
+        return list(results)
+    futures = {executor.submit(func, item): i for i, item in enumerate(work)}
+    results: list[Any] = [None] * len(work)
+    for future in as_completed(futures):
+        results[futures[future]] = future.result()
+        bar.update()
+    return results

@@ -1,0 +1,66 @@
+"""``papa validate`` and ``papa info``."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+
+from papa_analysis.cli import build_parser, main
+from tests.conftest import EXAMPLE
+
+
+def test_validate_valid_dataset(capsys):
+    assert main(["validate", str(EXAMPLE)]) == 0
+    assert "valid (0 error(s), 0 warning(s))" in capsys.readouterr().out
+
+
+def test_validate_prints_every_problem_and_exits_1(example_copy, capsys):
+    sessions = example_copy / "sessions.csv"
+    sessions.write_text(sessions.read_text().replace("HAI-informed", "HAI"))
+    trials = example_copy / "trials.csv"
+    trials.write_text(trials.read_text().replace(",M,", ",P,"))
+    assert main(["validate", str(example_copy)]) == 1
+    out = capsys.readouterr().out
+    assert "sessions.csv [sessions] column 'condition', row 2: value 'HAI'" in out
+    assert "trials.csv [trials] column 'color'" in out
+    assert "INVALID (2 error(s)" in out
+
+
+def test_info_prints_summary(capsys):
+    assert main(["info", str(EXAMPLE)]) == 0
+    out = capsys.readouterr().out
+    assert "frames" in out and "4,800 rows" in out
+    assert "HAI-informed" in out and "70.0 Hz median measured" in out
+
+
+def test_info_on_invalid_dataset_is_one_clear_error(tmp_path, capsys):
+    assert main(["info", str(tmp_path / "missing")]) == 1
+    err = capsys.readouterr().err
+    assert "papa info: error: dataset" in err and "does not exist" in err
+    assert "Traceback" not in err
+
+
+@pytest.mark.parametrize("command", ["validate", "info"])
+def test_every_subcommand_help_has_an_example(command, capsys):
+    with pytest.raises(SystemExit):
+        main([command, "--help"])
+    assert "example:" in capsys.readouterr().out
+
+
+def test_all_registered_commands_have_examples():
+    parser = build_parser()
+    sub = next(a for a in parser._actions if a.dest == "command")
+    for name, command in sub.choices.items():
+        assert "example:" in (command.epilog or ""), name
+
+
+def test_python_dash_m_entry_point():
+    done = subprocess.run(
+        [sys.executable, "-m", "papa_analysis", "validate", str(EXAMPLE)],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr
