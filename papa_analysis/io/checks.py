@@ -369,23 +369,14 @@ def _plain(v: object) -> object:
 def _dangling(
     df: pd.DataFrame, cols: list[str], target: pd.DataFrame, ref: list[str]
 ) -> np.ndarray:
-    """Rows of ``df`` whose key is absent from ``target``; joins distinct keys only."""
-    keys = df[cols].astype(object)
-    has_na = keys.isna().any(axis=1).to_numpy()
-    codes, uniques = (
-        pd.factorize(pd.MultiIndex.from_frame(keys))
-        if len(cols) > 1
-        else pd.factorize(keys[cols[0]])
-    )
-    if len(cols) > 1:
-        known = pd.MultiIndex.from_frame(target[ref].astype(object))
-        present = uniques.isin(known)
-    else:
-        present = pd.Index(uniques).isin(target[ref[0]].astype(object))
-    ok = np.ones(len(df), dtype=bool)
-    valid = codes >= 0
-    ok[valid] = present[codes[valid]]
-    return ~ok & ~has_na
+    """Rows of ``df`` whose key is absent from ``target``; looks up each distinct key once."""
+    has_na = df[cols].isna().any(axis=1).to_numpy()
+    codes, _ = pd.factorize(_group_codes(df, cols))
+    first = np.full(codes.max() + 1 if codes.size else 0, -1, dtype=np.int64)
+    first[codes[::-1]] = np.arange(len(codes) - 1, -1, -1)
+    distinct = pd.MultiIndex.from_frame(df.iloc[first][cols].astype(object))
+    present = distinct.isin(pd.MultiIndex.from_frame(target[ref].astype(object)))
+    return ~present[codes] & ~has_na
 
 
 def check_frames(frames: pd.DataFrame, geometry: TaskGeometry, origin: Origin) -> list[Problem]:
