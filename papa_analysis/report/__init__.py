@@ -1,0 +1,18 @@
+"""The study reproduced as one report: HTML, Markdown, figures, tables and provenance."""
+
+from papa_analysis.report.document import Comparison, Figure, Missing, Section, Table, Text
+from papa_analysis.report.runner import Context, ReportResult, Stage, build_report, dataset_hash
+
+__all__ = [
+    "Comparison",
+    "Context",
+    "Figure",
+    "Missing",
+    "ReportResult",
+    "Section",
+    "Stage",
+    "Table",
+    "Text",
+    "build_report",
+    "dataset_hash",
+]

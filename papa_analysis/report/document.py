@@ -1,0 +1,95 @@
+"""The parts a report is made of: sections holding text, figures, tables and comparisons.
+
+Analyses never write files; a report section returns these objects and
+:mod:`papa_analysis.report.render` turns them into HTML, Markdown, PNG/SVG and CSV.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Literal
+
+import pandas as pd
+from matplotlib.figure import Figure as MplFigure
+
+
+@dataclass(frozen=True)
+class Text:
+    """A paragraph (Markdown inline syntax: ``*emphasis*``, ```code```)."""
+
+    text: str
+
+
+@dataclass(frozen=True)
+class Figure:
+    """A matplotlib figure; ``name`` becomes ``figures/<name>.png`` and ``.svg``."""
+
+    name: str
+    figure: MplFigure
+    caption: str
+
+
+@dataclass(frozen=True)
+class Table:
+    """A table; ``name`` becomes ``tables/<name>.csv``. ``caption`` says what a row is."""
+
+    name: str
+    data: pd.DataFrame
+    caption: str
+    float_format: str = "{:.3g}"
+
+
+@dataclass(frozen=True)
+class Missing:
+    """A part that could not be computed on this dataset, and why."""
+
+    what: str
+    why: str
+
+
+Block = Text | Figure | Table | Missing
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """One row of the "paper vs this dataset" table.
+
+    Attributes
+    ----------
+    statistic : str
+        What is compared (e.g. "HHI pass rate, mean %").
+    paper_ref : str
+        Where the paper reports it.
+    published : str
+        The published value as printed.
+    value : str
+        The value on this dataset, formatted.
+    verdict : {"same", "differs", "n/a"}
+        Whether this dataset leads to the same conclusion (direction and significance
+        decision at alpha = .05), computed by the section.
+    note : str
+        What the verdict rests on.
+    """
+
+    statistic: str
+    paper_ref: str
+    published: str
+    value: str
+    verdict: Literal["same", "differs", "n/a"]
+    note: str = ""
+
+
+@dataclass
+class Section:
+    """One section of the report, in the paper's order."""
+
+    key: str
+    title: str
+    paper_ref: str
+    blocks: list[Block] = field(default_factory=list)
+    comparisons: list[Comparison] = field(default_factory=list)
+
+    def add(self, *blocks: Block) -> Section:
+        """Append blocks; returns the section for chaining."""
+        self.blocks.extend(blocks)
+        return self

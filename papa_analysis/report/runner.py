@@ -1,0 +1,187 @@
+"""Run the report's stages over a dataset and write everything under one folder.
+
+A stage is a function ``(dataset, context) -> Section``. A stage that cannot run on this
+dataset raises a :class:`~papa_analysis.errors.PapaError` subclass (no passes, no HAI
+sessions, ...): the report then shows the section with the reason instead of its content.
+Warnings raised inside a stage are recorded and listed together at the end, so nothing an
+analysis excluded or doubted is lost. Any other exception is a bug and propagates.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import platform
+import time
+import warnings
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+from tqdm.auto import tqdm
+
+from papa_analysis import __version__
+from papa_analysis.errors import PapaError
+from papa_analysis.io.dataset import Dataset
+from papa_analysis.report.document import Comparison, Missing, Section, Table, Text
+from papa_analysis.report.render import write_outputs
+
+
+@dataclass
+class Context:
+    """What stages share: options, and results one stage computes for later ones."""
+
+    seed: int = 0
+    jobs: int | None = None
+    options: dict[str, Any] = field(default_factory=dict)
+    shared: dict[str, Any] = field(default_factory=dict)
+
+    def cached(self, key: str, compute: Callable[[], Any]) -> Any:
+        """``compute()`` once per report; later stages get the same object."""
+        if key not in self.shared:
+            self.shared[key] = compute()
+        return self.shared[key]
+
+
+@dataclass(frozen=True)
+class Stage:
+    """One section of the report and the function that builds it."""
+
+    key: str
+    title: str
+    paper_ref: str
+    build: Callable[[Dataset, Context, Section], None]
+
+
+@dataclass(frozen=True)
+class ReportResult:
+    """Where the report went and what happened while building it."""
+
+    out: Path
+    sections: tuple[Section, ...]
+    warnings: pd.DataFrame
+    timings: pd.DataFrame
+
+
+def build_report(
+    dataset: Dataset,
+    out: str | Path,
+    stages: Sequence[Stage],
+    *,
+    context: Context | None = None,
+    dataset_path: str | Path | None = None,
+    progress: bool = True,
+) -> ReportResult:
+    """Run ``stages`` on ``dataset`` and write the report under ``out``.
+
+    Parameters
+    ----------
+    dataset : Dataset
+        The data to report on.
+    out : str or Path
+        Output folder (created); ``index.html``, ``report.md``, ``figures/``, ``tables/`` and
+        ``provenance.json`` are written there.
+    stages : sequence of Stage
+        Sections in order.
+    context : Context, optional
+        Seed, jobs and options shared by the stages.
+    dataset_path : str or Path, optional
+        Folder the dataset was loaded from, hashed into the provenance.
+    progress : bool
+        Show a progress bar per stage.
+
+    Returns
+    -------
+    ReportResult
+    """
+    ctx = context or Context()
+    out = Path(out)
+    sections: list[Section] = []
+    caught: list[dict[str, str]] = []
+    timings: list[dict[str, Any]] = []
+    bar = tqdm(stages, desc="report", disable=not progress, leave=False)
+    for stage in bar:
+        bar.set_postfix_str(stage.key)
+        section = Section(stage.key, stage.title, stage.paper_ref)
+        start = time.perf_counter()
+        with warnings.catch_warnings(record=True) as recorded:
+            warnings.simplefilter("always")
+            try:
+                stage.build(dataset, ctx, section)
+            except PapaError as exc:
+                section.add(Missing(stage.title, str(exc)))
+        timings.append({"stage": stage.key, "seconds": time.perf_counter() - start})
+        caught += [
+            {"stage": stage.key, "category": w.category.__name__, "message": str(w.message)}
+            for w in recorded
+        ]
+        sections.append(section)
+    warnings_df = pd.DataFrame(caught, columns=["stage", "category", "message"]).drop_duplicates()
+    timings_df = pd.DataFrame(timings)
+    sections.insert(0, _comparison_section(sections, dataset))
+    sections.append(_warnings_section(warnings_df))
+    write_outputs(out, f"papa-analysis report: {dataset.meta.name}", _banner(dataset), sections)
+    provenance = {
+        "papa_analysis_version": __version__,
+        "python": platform.python_version(),
+        "dataset": dataset.meta.name,
+        "dataset_simulated": dataset.meta.simulated,
+        "dataset_hash": dataset_hash(dataset_path) if dataset_path else None,
+        "dataset_provenance": dataset.meta.provenance,
+        "seed": ctx.seed,
+        "options": ctx.options,
+        "timings_s": {r["stage"]: round(r["seconds"], 3) for r in timings},
+    }
+    (out / "provenance.json").write_text(json.dumps(provenance, indent=2, default=str) + "\n")
+    return ReportResult(out, tuple(sections), warnings_df, timings_df)
+
+
+def dataset_hash(path: str | Path) -> str:
+    """SHA-256 over every file of a dataset folder (names and contents, in sorted order)."""
+    digest = hashlib.sha256()
+    root = Path(path)
+    for file in sorted(p for p in root.rglob("*") if p.is_file()):
+        digest.update(str(file.relative_to(root)).encode())
+        digest.update(file.read_bytes())
+    return digest.hexdigest()
+
+
+def _banner(dataset: Dataset) -> str:
+    if dataset.meta.simulated:
+        seed = dataset.meta.provenance.get("seed", "?")
+        return (
+            f"These are SIMULATED data (papa_analysis.simulate, seed {seed}), not the study's "
+            "recordings: agreement with the paper shows the model and the analyses are "
+            "consistent, not that the study replicates."
+        )
+    return "These are recorded data; the paper's values are shown beside them for comparison."
+
+
+def _comparison_section(sections: Sequence[Section], dataset: Dataset) -> Section:
+    rows = [c for s in sections for c in s.comparisons]
+    section = Section(
+        "paper-vs-dataset", "Paper vs this dataset", "every statistic the paper reports"
+    )
+    if not rows:
+        return section.add(Missing("the comparison table", "no section produced a comparison"))
+    table = pd.DataFrame([c.__dict__ for c in rows], columns=list(Comparison.__dataclass_fields__))
+    kind = "simulated" if dataset.meta.simulated else "recorded"
+    n_same = int((table["verdict"] == "same").sum())
+    section.add(
+        Text(
+            f"On this {kind} dataset {n_same} of {len(table)} published results lead to "
+            "the same conclusion (same direction, same significance decision at "
+            "alpha = .05); each value below is computed from the data."
+        ),
+        Table("paper_vs_dataset", table, "One row per published statistic."),
+    )
+    return section
+
+
+def _warnings_section(df: pd.DataFrame) -> Section:
+    section = Section("warnings", "Warnings from the analyses", "")
+    if df.empty:
+        return section.add(Text("No analysis raised a warning."))
+    return section.add(Table("warnings", df, "Every warning raised while building the report."))
