@@ -1,0 +1,302 @@
+"""Stratified k-fold cross-validation with Weka's fold assignment.
+
+Weka's ``-x k -s seed`` shuffles the rows with ``java.util.Random(seed)``, groups them by
+class, deals them out to the folds in turn, and tests on each contiguous block while
+training on the rest (shuffled again by the same generator). This module replays that
+sequence exactly, so with the same row order and the same classifier the folds, and hence
+the pooled accuracy, are Weka's. Accuracy is pooled: correct predictions over all rows,
+not the mean of the fold accuracies.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import numbers
+from dataclasses import dataclass
+from functools import partial
+from typing import Any
+
+import numpy as np
+import pandas as pd
+from sklearn.base import clone
+
+from papa_analysis.errors import InputError
+from papa_analysis.parallel import parallel_map
+
+_MULTIPLIER = 0x5DEECE66D
+_MASK = (1 << 48) - 1
+
+
+class JavaRandom:
+    """The linear congruential generator of ``java.util.Random`` (as specified in its docs).
+
+    Parameters
+    ----------
+    seed : int
+        Java ``long`` seed.
+
+    Examples
+    --------
+    >>> rng = JavaRandom(1)
+    >>> [rng.next_int(10) for _ in range(4)]
+    [5, 8, 7, 3]
+    """
+
+    def __init__(self, seed: int) -> None:
+        self._state = (seed ^ _MULTIPLIER) & _MASK
+
+    def _next(self, bits: int) -> int:
+        self._state = (self._state * _MULTIPLIER + 0xB) & _MASK
+        return self._state >> (48 - bits)
+
+    def next_int(self, bound: int) -> int:
+        """A uniform integer in ``[0, bound)``, as ``Random.nextInt(bound)``.
+
+        Parameters
+        ----------
+        bound : int
+            Exclusive upper bound, >= 1.
+
+        Returns
+        -------
+        int
+            The draw.
+        """
+        if bound & -bound == bound:
+            return (bound * self._next(31)) >> 31
+        while True:
+            bits = self._next(31)
+            value = bits % bound
+            if bits - value + (bound - 1) < 2**31:  # Java's int-overflow rejection test
+                return value
+
+
+def _shuffle(order: list[int], rng: JavaRandom) -> None:
+    for j in range(len(order) - 1, 0, -1):
+        k = rng.next_int(j + 1)
+        order[j], order[k] = order[k], order[j]
+
+
+def _group_by_class(order: list[int], y: np.ndarray) -> None:
+    """Weka's in-place grouping of rows by class (a swap pass per class, not a stable sort)."""
+    index = 1
+    n = len(order)
+    while index < n:
+        first = y[order[index - 1]]
+        for j in range(index, n):
+            if y[order[j]] == first:
+                order[index], order[j] = order[j], order[index]
+                index += 1
+        index += 1
+
+
+def weka_folds(y: np.ndarray, n_folds: int, seed: int) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Training and test rows of each fold of Weka's stratified cross-validation.
+
+    Parameters
+    ----------
+    y : numpy.ndarray of shape (n_samples,)
+        Class indices (or labels) in row order.
+    n_folds : int
+        Number of folds, 2 <= n_folds <= n_samples.
+    seed : int
+        Weka's ``-s`` seed.
+
+    Returns
+    -------
+    list of (train_rows, test_rows)
+        Row positions per fold; the training rows are in the order Weka trains on them.
+
+    Examples
+    --------
+    >>> folds = weka_folds(np.array([0, 0, 0, 1, 1, 1]), 3, 1)
+    >>> sorted(np.concatenate([test for _, test in folds]).tolist())
+    [0, 1, 2, 3, 4, 5]
+    """
+    n = len(y)
+    rng = JavaRandom(seed)
+    order = list(range(n))
+    _shuffle(order, rng)
+    _group_by_class(order, y)
+    dealt = [order[start::n_folds] for start in range(n_folds)]
+    order = [row for batch in dealt for row in batch]
+    folds = []
+    for fold in range(n_folds):
+        size = n // n_folds + (1 if fold < n % n_folds else 0)
+        first = fold * (n // n_folds) + min(fold, n % n_folds)
+        train = order[:first] + order[first + size :]
+        _shuffle(train, rng)
+        folds.append(
+            (np.array(train, dtype=np.intp), np.array(order[first : first + size], dtype=np.intp))
+        )
+    return folds
+
+
+@dataclass(frozen=True)
+class CVResult:
+    """Outcome of a cross-validation.
+
+    Parameters
+    ----------
+    accuracy : float
+        Correct predictions over all rows (pooled over folds).
+    n_correct : int
+        Number of rows predicted correctly.
+    n_total : int
+        Number of rows.
+    folds : pandas.DataFrame
+        One row per fold: ``fold`` (0-based), ``n_train``, ``n_test``, ``n_correct``,
+        ``accuracy`` (``n_correct / n_test``).
+    predictions : pandas.DataFrame
+        One row per input row, in input order: ``row`` (position), ``fold``, ``y_true``,
+        ``y_pred``, ``correct``.
+    """
+
+    accuracy: float
+    n_correct: int
+    n_total: int
+    folds: pd.DataFrame
+    predictions: pd.DataFrame
+
+
+def _row_subset(data: Any, rows: np.ndarray) -> Any:
+    return data.iloc[rows] if isinstance(data, pd.DataFrame | pd.Series) else data[rows]
+
+
+def _header_like(X: Any, y: Any) -> tuple[Any, Any]:
+    """Fix value lists on the whole data set, as an ARFF header does for every fold."""
+    if isinstance(X, pd.DataFrame):
+        X = X.copy()
+        for column in X.columns:
+            dtype = X[column].dtype
+            if pd.api.types.is_bool_dtype(dtype):
+                X[column] = pd.Categorical(X[column], categories=[False, True])
+            elif pd.api.types.is_object_dtype(dtype) or pd.api.types.is_string_dtype(dtype):
+                present = X[column].dropna()
+                try:
+                    categories = sorted(set(present))
+                except TypeError:
+                    continue  # mixed types: let the estimator report it
+                X[column] = pd.Categorical(X[column], categories=categories)
+    labels = pd.Series(np.asarray(y, dtype=object)) if not isinstance(y, pd.Series) else y
+    if not isinstance(labels.dtype, pd.CategoricalDtype) and not labels.isna().any():
+        with contextlib.suppress(TypeError):  # mixed label types: the estimator reports it
+            labels = pd.Series(pd.Categorical(labels, categories=sorted(set(labels))))
+    return X, labels.reset_index(drop=True)
+
+
+def _fit_fold(
+    fold: tuple[np.ndarray, np.ndarray], estimator: Any, X: Any, y: pd.Series
+) -> np.ndarray:
+    train, test = fold
+    model = clone(estimator).fit(_row_subset(X, train), y.iloc[train])
+    return np.asarray(model.predict(_row_subset(X, test)), dtype=object)
+
+
+def cross_validate_weka(
+    estimator: Any,
+    X: Any,
+    y: Any,
+    n_folds: int = 10,
+    random_state: int | np.random.Generator = 1,
+    *,
+    jobs: int | None = 1,
+) -> CVResult:
+    """Stratified k-fold cross-validation as Weka's ``-x n_folds -s random_state``.
+
+    Parameters
+    ----------
+    estimator : scikit-learn classifier
+        Cloned and fitted on each training fold (e.g. :class:`C45Classifier`).
+    X : pandas.DataFrame or array-like of shape (n_samples, n_features)
+        Features. Value lists of object/bool columns (and the classes) are fixed on all
+        rows before splitting, as an ARFF header is, so that every fold sees every value.
+    y : array-like of shape (n_samples,)
+        Class labels.
+    n_folds : int, default 10
+        Number of folds (Weka ``-x``), between 2 and the number of rows.
+    random_state : int or numpy.random.Generator, default 1
+        Weka's ``-s`` seed; a Generator draws the seed.
+    jobs : int, optional
+        Worker processes for the folds (default 1: in this process; None: all cores).
+
+    Returns
+    -------
+    CVResult
+        Pooled accuracy, per-fold table and per-row predictions.
+
+    Raises
+    ------
+    InputError
+        ``n_folds`` out of range, lengths of ``X`` and ``y`` differ, missing labels, or
+        whatever the estimator raises for its input.
+
+    Notes
+    -----
+    The folds depend on the row order, as Weka's do: the same rows in the order of the
+    ARFF file Weka read give Weka's folds and, with :class:`C45Classifier`, Weka's
+    cross-validated accuracy. Another row order gives other folds, and the accuracy then
+    agrees with Weka's only within sampling error (a few points on a few hundred rows).
+
+    Examples
+    --------
+    >>> from papa_analysis.decisions import C45Classifier
+    >>> X = np.arange(40.0).reshape(-1, 1)
+    >>> y = np.where(X[:, 0] < 20, "low", "high")
+    >>> result = cross_validate_weka(C45Classifier(), X, y, n_folds=5)
+    >>> result.n_correct, result.n_total, result.folds["n_test"].tolist()
+    (39, 40, [8, 8, 8, 8, 8])
+    """
+    n_rows = len(X)
+    if isinstance(n_folds, bool) or not isinstance(n_folds, numbers.Integral):
+        raise InputError(f"n_folds: must be an integer, got {n_folds!r}")
+    if not 2 <= n_folds <= n_rows:
+        raise InputError(
+            f"n_folds: must be between 2 and the number of rows ({n_rows}), got {n_folds}"
+        )
+    if y is not None and np.ndim(y) != 1:
+        raise InputError(f"y: expected one label per row (1-D), got shape {np.shape(y)}")
+    if y is None or len(y) != n_rows:
+        got = "None" if y is None else f"{len(y)} labels"
+        raise InputError(f"y: got {got} but X has {n_rows} rows; they must match")
+    if isinstance(random_state, np.random.Generator):
+        seed = int(random_state.integers(2**31))
+    elif isinstance(random_state, numbers.Integral) and not isinstance(random_state, bool):
+        seed = int(random_state)
+    else:
+        raise InputError(f"random_state: must be an int or a numpy Generator, got {random_state!r}")
+    X, labels = _header_like(X, y)
+    if labels.isna().any():
+        bad = np.flatnonzero(labels.isna().to_numpy())[:5].tolist()
+        raise InputError(f"y: missing class label (NaN/None) at row(s) {bad}")
+    codes = (
+        labels.cat.codes.to_numpy()
+        if isinstance(labels.dtype, pd.CategoricalDtype)
+        else labels.to_numpy()
+    )
+    folds = weka_folds(codes, n_folds, seed)
+    predicted = parallel_map(
+        partial(_fit_fold, estimator=estimator, X=X, y=labels), folds, jobs=jobs
+    )
+    truth = labels.to_numpy(dtype=object)
+    fold_of = np.empty(n_rows, dtype=np.intp)
+    y_pred = np.empty(n_rows, dtype=object)
+    fold_rows = []
+    for fold, ((train, test), pred) in enumerate(zip(folds, predicted, strict=True)):
+        fold_of[test] = fold
+        y_pred[test] = pred
+        n_correct = int((pred == truth[test]).sum())
+        fold_rows.append((fold, len(train), len(test), n_correct, n_correct / len(test)))
+    correct = y_pred == truth
+    table = pd.DataFrame(fold_rows, columns=["fold", "n_train", "n_test", "n_correct", "accuracy"])
+    predictions = pd.DataFrame(
+        {
+            "row": np.arange(n_rows),
+            "fold": fold_of,
+            "y_true": truth,
+            "y_pred": y_pred,
+            "correct": correct,
+        }
+    )
+    n_correct = int(correct.sum())
+    return CVResult(n_correct / n_rows, n_correct, n_rows, table, predictions)

@@ -1,0 +1,268 @@
+"""Backward elimination of attributes around a C4.5 tree and its cross-validated accuracy.
+
+An attribute is irrelevant when the tree grown on all rows does not test it, or when
+leaving it out changes the cross-validated accuracy by less than a threshold (3 points in
+the study). The procedure, made deterministic:
+
+1. Grow the tree on the current attributes. If it leaves some unused, drop them all (one
+   step) and start again.
+2. Otherwise cross-validate once without each attribute in turn. Take the attribute whose
+   removal changes the accuracy least in absolute value (the first in column order on a
+   tie); if that change is below the threshold, drop it and go to 1, else stop.
+
+Step 2 stops when ``min_features`` attributes remain; step 1 may go below (a tree that is
+a single leaf uses no attribute, and then none is relevant). Every cross-validation uses
+the same folds (Weka's, from ``random_state``), so accuracies are comparable.
+"""
+
+from __future__ import annotations
+
+import numbers
+from dataclasses import dataclass
+from functools import partial
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from papa_analysis.decisions._split import max_index
+from papa_analysis.decisions.c45 import C45Classifier
+from papa_analysis.decisions.crossval import CVResult, cross_validate_weka, weka_folds
+from papa_analysis.errors import InputError
+from papa_analysis.parallel import parallel_map
+
+_UNUSED = "not used by the tree"
+_SMALL_CHANGE = "removal changes CV accuracy by less than the threshold"
+
+
+@dataclass(frozen=True)
+class EliminationResult:
+    """Outcome of :func:`eliminate_attributes`.
+
+    Parameters
+    ----------
+    features : list of str
+        The attributes kept, in column order.
+    tree : C45Classifier or None
+        The tree grown on all rows with ``features``; None if no attribute is kept.
+    accuracy : float
+        Cross-validated accuracy with ``features`` (of a single leaf if none is kept).
+    cv : CVResult or None
+        The cross-validation with ``features``; None if no attribute is kept.
+    steps : pandas.DataFrame
+        One row per dropped attribute: ``step`` (1-based; attributes dropped together
+        share it), ``attribute``, ``reason`` (``"not used by the tree"`` or ``"removal
+        changes CV accuracy by less than the threshold"``), ``accuracy_with`` and
+        ``accuracy_without`` (CV accuracy before and after the step), ``change``
+        (without - with).
+    trials : pandas.DataFrame
+        Every removal tried in step 2: ``step`` (the step it decided, or the last step + 1
+        for the final, failed round), ``attribute``, ``accuracy_with``,
+        ``accuracy_without``, ``change`` and ``dropped`` (bool).
+    """
+
+    features: list[str]
+    tree: C45Classifier | None
+    accuracy: float
+    cv: CVResult | None
+    steps: pd.DataFrame
+    trials: pd.DataFrame
+
+
+def _leaf_accuracy(codes: np.ndarray, n_classes: int, n_folds: int, seed: int) -> float:
+    """CV accuracy of a tree without attributes: each fold predicts its majority class."""
+    correct = 0
+    for train, test in weka_folds(codes, n_folds, seed):
+        majority = max_index(np.bincount(codes[train], minlength=n_classes).astype(float))
+        correct += int((codes[test] == majority).sum())
+    return correct / len(codes)
+
+
+@dataclass(frozen=True)
+class _Evaluator:
+    X: pd.DataFrame
+    y: Any
+    estimator: C45Classifier
+    n_folds: int
+    seed: int
+
+    def cv(self, features: list[str]) -> tuple[float, CVResult | None]:
+        if not features:
+            codes, classes = _target_codes(self.y)
+            return _leaf_accuracy(codes, len(classes), self.n_folds, self.seed), None
+        result = cross_validate_weka(
+            self.estimator, self.X[features], self.y, self.n_folds, self.seed
+        )
+        return result.accuracy, result
+
+
+def _without(
+    feature: str, features: list[str], evaluator: _Evaluator
+) -> tuple[float, CVResult | None]:
+    return evaluator.cv([f for f in features if f != feature])
+
+
+def _target_codes(y: Any) -> tuple[np.ndarray, np.ndarray]:
+    labels = pd.Series(y).reset_index(drop=True)
+    if isinstance(labels.dtype, pd.CategoricalDtype):
+        return labels.cat.codes.to_numpy(), np.asarray(labels.cat.categories)
+    classes, codes = np.unique(labels.to_numpy(dtype=object), return_inverse=True)
+    return codes, classes
+
+
+def _check(
+    X: Any, threshold: float, min_features: int, random_state: Any
+) -> tuple[pd.DataFrame, int]:
+    if not isinstance(X, pd.DataFrame):
+        array = np.asarray(X)
+        if array.ndim != 2:
+            raise InputError(
+                f"X: expected a 2-D table (rows x attributes), got shape {array.shape}"
+            )
+        X = pd.DataFrame(array, columns=[f"x{j}" for j in range(array.shape[1])])
+    names = [str(c) for c in X.columns]
+    duplicated = sorted({n for n in names if names.count(n) > 1})
+    if duplicated:
+        raise InputError(f"X: column names must be unique, repeated: {duplicated}")
+    if (
+        isinstance(threshold, bool)
+        or not isinstance(threshold, numbers.Real)
+        or not 0 <= threshold <= 1
+    ):
+        raise InputError(f"threshold: must be a proportion in [0, 1], got {threshold!r}")
+    if (
+        isinstance(min_features, bool)
+        or not isinstance(min_features, numbers.Integral)
+        or min_features < 0
+    ):
+        raise InputError(f"min_features: must be an integer >= 0, got {min_features!r}")
+    if isinstance(random_state, np.random.Generator):
+        seed = int(random_state.integers(2**31))
+    elif isinstance(random_state, numbers.Integral) and not isinstance(random_state, bool):
+        seed = int(random_state)
+    else:
+        raise InputError(f"random_state: must be an int or a numpy Generator, got {random_state!r}")
+    return X.set_axis(names, axis=1), seed
+
+
+def eliminate_attributes(
+    X: Any,
+    y: Any,
+    *,
+    min_num_obj: int = 50,
+    confidence_factor: float = 0.25,
+    threshold: float = 0.03,
+    n_folds: int = 10,
+    random_state: int | np.random.Generator = 1,
+    min_features: int = 1,
+    jobs: int | None = 1,
+    progress: str | None = None,
+) -> EliminationResult:
+    """Drop attributes a C4.5 tree does not use or whose removal barely changes accuracy.
+
+    Parameters
+    ----------
+    X : pandas.DataFrame or array-like of shape (n_samples, n_features)
+        Candidate attributes (numeric or categorical columns, see :class:`C45Classifier`).
+    y : array-like of shape (n_samples,)
+        Class labels.
+    min_num_obj : int, default 50
+        J48 ``-M`` (the study's minimum node size).
+    confidence_factor : float, default 0.25
+        J48 ``-C``.
+    threshold : float, default 0.03
+        An attribute whose removal changes the CV accuracy by less than this (absolute
+        difference of proportions; 0.03 = 3 percentage points) is dropped.
+    n_folds : int, default 10
+        Folds of the cross-validation.
+    random_state : int or numpy.random.Generator, default 1
+        Seed of the (Weka) fold assignment, shared by every cross-validation.
+    min_features : int, default 1
+        The accuracy rule stops when this many attributes remain.
+    jobs : int, optional
+        Worker processes for the removals tried in a round (default 1; None: all cores).
+    progress : str, optional
+        Label of a progress bar over the removals of each round.
+
+    Returns
+    -------
+    EliminationResult
+        Kept attributes, their tree and CV accuracy, the steps and every removal tried.
+
+    Raises
+    ------
+    InputError
+        Bad options, repeated column names, or invalid ``X``/``y`` (see
+        :class:`C45Classifier` and :func:`cross_validate_weka`).
+
+    References
+    ----------
+    Quinlan, J. R. (1993). C4.5: Programs for Machine Learning. Morgan Kaufmann.
+
+    Examples
+    --------
+    >>> rng = np.random.default_rng(0)
+    >>> X = pd.DataFrame({"signal": rng.uniform(size=300), "noise": rng.uniform(size=300)})
+    >>> y = np.where(X["signal"] > 0.5, "yes", "no")
+    >>> result = eliminate_attributes(X, y, min_num_obj=10)
+    >>> result.features, round(result.accuracy, 2)
+    (['signal'], 1.0)
+    """
+    X, seed = _check(X, threshold, min_features, random_state)
+    estimator = C45Classifier(confidence_factor=confidence_factor, min_num_obj=min_num_obj)
+    evaluator = _Evaluator(X, y, estimator, n_folds, seed)
+    current = list(X.columns)
+    accuracy, cv = evaluator.cv(current)
+    steps: list[tuple[int, str, str, float, float, float]] = []
+    trials: list[tuple[int, str, float, float, float, bool]] = []
+    step = 0
+    while current:
+        tree = C45Classifier(confidence_factor=confidence_factor, min_num_obj=min_num_obj)
+        tree.fit(X[current], y)
+        used = set(tree.used_features_)
+        unused = [f for f in current if f not in used]
+        if unused:
+            step += 1
+            current = [f for f in current if f in used]
+            new_accuracy, cv = evaluator.cv(current)
+            steps += [
+                (step, f, _UNUSED, accuracy, new_accuracy, new_accuracy - accuracy) for f in unused
+            ]
+            accuracy = new_accuracy
+            continue
+        if len(current) <= min_features:
+            break
+        results = parallel_map(
+            partial(_without, features=current, evaluator=evaluator),
+            current,
+            jobs=jobs,
+            progress=progress,
+        )
+        without = [a for a, _ in results]
+        changes = [a - accuracy for a in without]
+        pick = int(np.argmin(np.abs(changes)))
+        drop = abs(changes[pick]) < threshold
+        step += 1
+        trials += [
+            (step, f, accuracy, a, c, drop and i == pick)
+            for i, (f, a, c) in enumerate(zip(current, without, changes, strict=True))
+        ]
+        if not drop:
+            break
+        steps.append((step, current[pick], _SMALL_CHANGE, accuracy, without[pick], changes[pick]))
+        current = current[:pick] + current[pick + 1 :]
+        accuracy, cv = results[pick]
+    return EliminationResult(
+        features=current,
+        tree=tree if current else None,
+        accuracy=accuracy,
+        cv=cv,
+        steps=pd.DataFrame(
+            steps,
+            columns=["step", "attribute", "reason", "accuracy_with", "accuracy_without", "change"],
+        ),
+        trials=pd.DataFrame(
+            trials,
+            columns=["step", "attribute", "accuracy_with", "accuracy_without", "change", "dropped"],
+        ),
+    )
