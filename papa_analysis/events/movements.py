@@ -1,0 +1,292 @@
+"""Movement segmentation from a tracked point's speed alone (no disc, no events needed).
+
+For reaching data from any tabletop task: a movement is a stretch of samples whose planar
+speed stays at or above an onset/offset threshold around a speed peak. The default threshold
+is 5 % of that movement's peak speed, a common convention in reaching studies; a fixed speed
+(m/s) can be given instead. Peaks below ``min_peak_speed_m_s`` are tracker jitter or
+posture drift, not movements. ``docs/events.md`` documents the defaults.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from papa_analysis.errors import InputError
+from papa_analysis.events._tracks import key_tuples, require_columns, trial_keys
+
+#: Onset / offset threshold as a fraction of the movement's peak speed.
+ONSET_FRACTION = 0.05
+#: A speed peak lower than this (m/s) is not a movement.
+MIN_PEAK_SPEED_M_S = 0.2
+#: Width of the centred moving average applied to the speed (s).
+SMOOTH_S = 0.05
+
+MOVEMENT_COLUMNS = (
+    "session_id",
+    "block",
+    "trial",
+    "point",
+    "side",
+    "participant_id",
+    "movement",
+    "t_start",
+    "t_end",
+    "duration_s",
+    "t_peak",
+    "peak_speed_m_s",
+    "peak_fraction",
+    "x_start",
+    "y_start",
+    "x_end",
+    "y_end",
+    "distance_m",
+    "threshold_m_s",
+    "truncated",
+)
+
+
+def planar_speed(
+    time: np.ndarray, x: np.ndarray, y: np.ndarray, *, smooth_s: float = SMOOTH_S
+) -> np.ndarray:
+    """Speed in the table plane at each sample (m/s), from the recorded (uneven) times.
+
+    Velocity is the second-order finite difference against the actual sample times
+    (:func:`numpy.gradient`), smoothed by a centred moving average over ``smooth_s``
+    seconds (a whole, odd number of samples at the median step); the speed is its norm.
+    Samples at a drop-out, and their neighbours, are NaN.
+
+    Parameters
+    ----------
+    time, x, y : numpy.ndarray
+        Sample times (s, strictly increasing) and positions (m).
+    smooth_s : float
+        Width of the moving average; 0 disables smoothing.
+
+    Returns
+    -------
+    numpy.ndarray
+        Speed per sample.
+
+    Examples
+    --------
+    >>> t = np.arange(5) / 10
+    >>> planar_speed(t, 0.5 * t, 0 * t, smooth_s=0).round(6).tolist()
+    [0.5, 0.5, 0.5, 0.5, 0.5]
+    """
+    n = time.size
+    if n < 2:
+        return np.full(n, np.nan)
+    velocity = np.column_stack([np.gradient(x, time), np.gradient(y, time)])
+    if smooth_s > 0 and n > 2:
+        step = float(np.median(np.diff(time)))
+        width = max(1, round(smooth_s / step)) | 1
+        if width > 1:
+            # average the velocity, not the speed: noise then cancels instead of adding up
+            smoothed = pd.DataFrame(velocity).rolling(width, center=True, min_periods=1).mean()
+            velocity = np.where(np.isnan(velocity), np.nan, smoothed.to_numpy())
+    return np.hypot(velocity[:, 0], velocity[:, 1])
+
+
+def speed_stretch(speed: np.ndarray, peak: int, threshold: float) -> tuple[int, int]:
+    """First and last sample of the run with ``speed >= threshold`` around ``peak``.
+
+    NaN counts as below the threshold (a drop-out ends a movement).
+
+    Parameters
+    ----------
+    speed : numpy.ndarray
+        Speed per sample.
+    peak : int
+        A sample inside the run (usually its fastest).
+    threshold : float
+        The onset / offset speed.
+
+    Returns
+    -------
+    tuple of int
+        ``(start, end)`` sample indices, both inclusive.
+
+    Examples
+    --------
+    >>> speed_stretch(np.array([0.0, 0.2, 1.0, 0.5, np.nan, 1.0]), 2, 0.1)
+    (1, 3)
+    """
+    below = np.flatnonzero(~(speed >= threshold))
+    i = int(np.searchsorted(below, peak))
+    start = int(below[i - 1]) + 1 if i > 0 else 0
+    end = int(below[i]) - 1 if i < below.size else speed.size - 1
+    return start, end
+
+
+def movement_segments(
+    frames: pd.DataFrame,
+    *,
+    points: list[str] | None = None,
+    blocks: pd.DataFrame | None = None,
+    onset_fraction: float = ONSET_FRACTION,
+    threshold_m_s: float | None = None,
+    min_peak_speed_m_s: float = MIN_PEAK_SPEED_M_S,
+    smooth_s: float = SMOOTH_S,
+) -> pd.DataFrame:
+    """Segment tracked points' movements from their speed, trial by trial.
+
+    Every run of samples with speed >= ``min_peak_speed_m_s`` holds a candidate peak (its
+    fastest sample). The movement around it extends, both ways, while the speed stays at
+    or above the threshold: ``onset_fraction`` times that peak speed, or ``threshold_m_s``
+    when given. Candidates whose extents overlap are one movement.
+
+    Parameters
+    ----------
+    frames : pandas.DataFrame
+        Frames table (any task; no disc or events needed).
+    points : list of str, optional
+        Points to segment; default every ``hand_*`` point present.
+    blocks : pandas.DataFrame, optional
+        Blocks table; when given, ``participant_id`` names who moved a ``hand_A``/``hand_B``.
+    onset_fraction : float
+        Threshold as a fraction of the movement's peak speed (default 0.05).
+    threshold_m_s : float, optional
+        A fixed threshold in m/s instead of the relative one.
+    min_peak_speed_m_s : float
+        Smallest peak speed of a movement (default 0.2 m/s).
+    smooth_s : float
+        Moving-average width for the speed (default 0.05 s; see :func:`planar_speed`).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per movement: ``session_id, block, trial, point``, ``side`` (A/B for
+        ``hand_A``/``hand_B``, else missing), ``participant_id`` (missing without
+        ``blocks``), ``movement`` (1, 2, ... within trial and point), ``t_start, t_end``
+        (first and last sample at or above the threshold, s), ``duration_s``, ``t_peak``,
+        ``peak_speed_m_s``, ``peak_fraction`` (share of the duration elapsed at the peak),
+        ``x_start, y_start, x_end, y_end`` (m), ``distance_m`` (straight line between the
+        ends), ``threshold_m_s`` (the threshold used) and ``truncated`` (the movement
+        reaches the trial's first or last sample or a drop-out, so its true extent is
+        unknown; velocity-profile analyses usually leave these out).
+
+    Raises
+    ------
+    InputError
+        If a column is missing, a requested point is absent, there are no hand points to
+        default to, or a threshold is not positive.
+
+    Examples
+    --------
+    >>> import numpy as np, pandas as pd
+    >>> t = np.arange(0, 2, 1 / 70)
+    >>> tau = np.clip((t - 0.5) / 0.8, 0, 1)
+    >>> x = 0.2 + 0.6 * (10 * tau**3 - 15 * tau**4 + 6 * tau**5)
+    >>> f = pd.DataFrame({"session_id": "S1", "block": 1, "trial": 1, "time": t,
+    ...                   "point": "hand_A", "x": x, "y": 0.3})
+    >>> m = movement_segments(f)
+    >>> len(m), round(float(m["peak_speed_m_s"].iloc[0]), 2)
+    (1, 1.4)
+    """
+    keys = trial_keys()
+    require_columns(frames, [*keys, "time", "point", "x", "y"], "frames")
+    for name, value in (
+        ("onset_fraction", onset_fraction),
+        ("min_peak_speed_m_s", min_peak_speed_m_s),
+    ):
+        if not (np.isfinite(value) and value > 0):
+            raise InputError(f"{name} must be a positive number, got {value!r}")
+    if threshold_m_s is not None and not (np.isfinite(threshold_m_s) and threshold_m_s > 0):
+        raise InputError(f"threshold_m_s must be a positive number, got {threshold_m_s!r}")
+    if not (np.isfinite(smooth_s) and smooth_s >= 0):
+        raise InputError(f"smooth_s must be a non-negative number, got {smooth_s!r}")
+    present = sorted(set(frames["point"].astype(str)))
+    if points is None:
+        points = [p for p in present if p.startswith("hand_")]
+        if not points:
+            raise InputError(
+                f"frames have no hand_* point to segment; points present: {present}; "
+                "pass points=[...]"
+            )
+    absent = [p for p in points if p not in present]
+    if absent:
+        raise InputError(f"point(s) {absent} not in frames; points present: {present}")
+    actors = {}
+    if blocks is not None:
+        require_columns(blocks, ["session_id", "block", "actor_A", "actor_B"], "blocks")
+        for row in blocks.itertuples(index=False):
+            for side in ("A", "B"):
+                actors[(str(row.session_id), int(row.block), side)] = str(
+                    getattr(row, f"actor_{side}")
+                )
+    sub = frames[frames["point"].astype(str).isin(points).to_numpy()]
+    codes = sub.groupby([*keys, "point"], sort=True, observed=True).ngroup().to_numpy()
+    time = sub["time"].to_numpy(dtype="float64")
+    order = np.lexsort((time, codes))
+    codes, time = codes[order], time[order]
+    x = sub["x"].to_numpy(dtype="float64", na_value=np.nan)[order]
+    y = sub["y"].to_numpy(dtype="float64", na_value=np.nan)[order]
+    starts = np.flatnonzero(np.r_[True, codes[1:] != codes[:-1]])
+    stops = np.r_[starts[1:], codes.size]
+    firsts = sub.iloc[order[starts]]
+    names = zip(key_tuples(firsts), firsts["point"].astype(str), strict=True)
+    rows = []
+    for (a, b), ((session, block, trial), pt) in zip(
+        zip(starts, stops, strict=True), names, strict=True
+    ):
+        side = pt.removeprefix("hand_") if pt in ("hand_A", "hand_B") else None
+        who = actors.get((session, block, side)) if side else None
+        t, px, py = time[a:b], x[a:b], y[a:b]
+        speed = planar_speed(t, px, py, smooth_s=smooth_s)
+        for number, (s, e, p, thr) in enumerate(
+            _movements(speed, onset_fraction, threshold_m_s, min_peak_speed_m_s), start=1
+        ):
+            duration = t[e] - t[s]
+            rows.append(
+                (
+                    session,
+                    block,
+                    trial,
+                    pt,
+                    side,
+                    who,
+                    number,
+                    t[s],
+                    t[e],
+                    duration,
+                    t[p],
+                    speed[p],
+                    (t[p] - t[s]) / duration if duration > 0 else np.nan,
+                    px[s],
+                    py[s],
+                    px[e],
+                    py[e],
+                    float(np.hypot(px[e] - px[s], py[e] - py[s])),
+                    thr,
+                    _truncated(speed, s, e),
+                )
+            )
+    return pd.DataFrame(rows, columns=list(MOVEMENT_COLUMNS))
+
+
+def _truncated(speed: np.ndarray, start: int, end: int) -> bool:
+    """Whether a movement touches its track's edge or a drop-out (its extent is unknown)."""
+    if start == 0 or end == speed.size - 1:
+        return True
+    return bool(np.isnan(speed[start - 1]) or np.isnan(speed[end + 1]))
+
+
+def _movements(
+    speed: np.ndarray, fraction: float, fixed: float | None, min_peak: float
+) -> list[tuple[int, int, int, float]]:
+    """(start, end, peak, threshold) of each movement, in time order, overlaps merged."""
+    fast = np.nan_to_num(speed, nan=0.0) >= min_peak
+    edges = np.diff(np.r_[0, fast.astype(np.int8), 0])
+    found: list[tuple[int, int, int, float]] = []
+    for a, b in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1), strict=True):
+        peak = a + int(np.nanargmax(speed[a:b]))
+        thr = fixed if fixed is not None else fraction * float(speed[peak])
+        start, end = speed_stretch(speed, peak, thr)
+        if found and start <= found[-1][1]:
+            s0, e0, p0, t0 = found[-1]
+            best, best_thr = (p0, t0) if speed[p0] >= speed[peak] else (peak, thr)
+            found[-1] = (min(s0, start), max(e0, end), best, best_thr)
+        else:
+            found.append((start, end, peak, thr))
+    return found
