@@ -1,0 +1,93 @@
+"""``papa simulate --out DIR``: simulate a study with the PAPA model and save it as a dataset."""
+
+from __future__ import annotations
+
+import argparse
+import time
+from dataclasses import replace
+from pathlib import Path
+
+from papa_analysis.cli._common import add_command
+from papa_analysis.errors import InputError
+from papa_analysis.io import save_dataset
+from papa_analysis.simulate import StudyConfig, simulate_study
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``simulate`` subcommand."""
+    parser = add_command(
+        subparsers,
+        "simulate",
+        "Simulate a study (PAPA model agents and simulated humans) and save it as a dataset.",
+        "papa simulate --out reports/default-study/data --seed 2019 --jobs 2",
+    )
+    parser.add_argument("--out", required=True, help="dataset folder to create")
+    parser.add_argument(
+        "--seed",
+        type=int,
+        default=None,
+        help="study seed (default: fresh entropy, recorded in the provenance)",
+    )
+    parser.add_argument(
+        "--hhi", type=int, default=10, help="HHI sessions (two simulated humans); default 10"
+    )
+    parser.add_argument(
+        "--hai-deception",
+        type=int,
+        default=10,
+        help="HAI-deception sessions (human + PAPA); default 10",
+    )
+    parser.add_argument(
+        "--hai-informed",
+        type=int,
+        default=10,
+        help="HAI-informed sessions (human + PAPA); default 10",
+    )
+    parser.add_argument(
+        "--blocks", type=int, default=2, help="experimental blocks per session; default 2"
+    )
+    parser.add_argument(
+        "--trials", type=int, default=150, help="trials per experimental block; default 150"
+    )
+    parser.add_argument(
+        "--practice", action="store_true", help="prepend the paper's two practice blocks"
+    )
+    parser.add_argument(
+        "--jobs", type=int, default=None, help="worker processes (default: all cores)"
+    )
+    parser.add_argument(
+        "--format", choices=("parquet", "csv"), default="parquet", help="table file format"
+    )
+    parser.add_argument("--name", default="simulated-study", help="dataset name")
+    parser.add_argument("--overwrite", action="store_true", help="replace an existing --out folder")
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Simulate, save, and print a one-line summary; 0 on success."""
+    if Path(args.out).exists() and not args.overwrite:
+        raise InputError(f"--out {args.out} already exists (pass --overwrite to replace it)")
+    base = StudyConfig()
+    protocol = replace(
+        base.protocol, n_blocks=args.blocks, n_trials=args.trials, practice=args.practice
+    )
+    config = replace(base, protocol=protocol)
+    start = time.perf_counter()
+    dataset = simulate_study(
+        n_hhi=args.hhi,
+        n_deception=args.hai_deception,
+        n_informed=args.hai_informed,
+        seed=args.seed,
+        config=config,
+        jobs=args.jobs,
+        progress=True,
+        name=args.name,
+    )
+    elapsed = time.perf_counter() - start
+    path = save_dataset(dataset, args.out, format=args.format, overwrite=args.overwrite)
+    print(
+        f"{path}: {len(dataset.sessions)} sessions, {len(dataset.trials):,} trials, "
+        f"{len(dataset.frames):,} frame rows simulated in {elapsed:.1f} s "
+        f"(seed {dataset.meta.provenance['seed']})"
+    )
+    return 0

@@ -1,0 +1,446 @@
+"""Simulate sessions and whole studies as datasets in the recorded format.
+
+A session is two actors at sides A and B working through the protocol's blocks: in HHI two
+simulated humans, in HAI a simulated human (always starting on side A, as in the paper,
+section 4.1.3) and PAPA. Each session draws from its own random stream (spawned from the
+study seed), so a study's tables do not depend on how many processes ran it.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from papa_analysis import __version__
+from papa_analysis.errors import InputError
+from papa_analysis.geometry import SIDES, TARGET_COLORS, TaskGeometry
+from papa_analysis.io.dataset import Dataset, DatasetMeta
+from papa_analysis.parallel import parallel_map, spawn_seeds
+from papa_analysis.simulate import kernel as K
+from papa_analysis.simulate.actors import ActorParams, HumanPopulation, papa_actor
+from papa_analysis.simulate.protocol import Protocol, pass_points, trial_schedule
+from papa_analysis.simulate.tables import (
+    color_codes,
+    concat_tables,
+    frames_arrays,
+    frames_table,
+    ordered,
+    trials_table,
+)
+
+CONDITIONS: tuple[str, ...] = ("HHI", "HAI-deception", "HAI-informed")
+#: Session-id prefix per condition.
+PREFIXES: dict[str, str] = {"HHI": "hhi", "HAI-deception": "dec", "HAI-informed": "inf"}
+
+
+def _default_shifts() -> dict[str, float]:
+    return {"HHI": 0.0, "HAI-deception": 0.0, "HAI-informed": -0.05}
+
+
+@dataclass(frozen=True)
+class StudyConfig:
+    """Everything a simulated study depends on besides its design and seed.
+
+    Attributes
+    ----------
+    protocol : Protocol
+        Blocks, trials, timing, task mechanics.
+    geometry : TaskGeometry
+        Table, targets, rest positions, contact distance, lift height.
+    papa : ActorParams
+        PAPA, and the centre of the human population's parameters.
+    population : HumanPopulation
+        Distributions of the simulated humans.
+    sigma_s_shift : dict
+        Per condition, the shift of the humans' ``sigma_s`` (equation 4). Negative = the human
+        passes more. Default: ``-0.05`` in HAI-informed (the paper, section 4.2.1: informed
+        participants passed 33.0 % against 24.4 % in HHI), 0 otherwise.
+
+    Examples
+    --------
+    >>> StudyConfig().sigma_s_shift["HAI-informed"]
+    -0.05
+    """
+
+    protocol: Protocol = field(default_factory=Protocol)
+    geometry: TaskGeometry = field(default_factory=TaskGeometry)
+    papa: ActorParams = field(default_factory=papa_actor)
+    population: HumanPopulation = field(default_factory=HumanPopulation)
+    sigma_s_shift: Mapping[str, float] = field(default_factory=_default_shifts)
+
+    def __post_init__(self) -> None:
+        for name, cls in (
+            ("protocol", Protocol),
+            ("geometry", TaskGeometry),
+            ("papa", ActorParams),
+            ("population", HumanPopulation),
+        ):
+            value = getattr(self, name)
+            if not isinstance(value, cls):
+                raise InputError(
+                    f"StudyConfig: {name} must be a {cls.__name__}, got {type(value).__name__}"
+                )
+        unknown = sorted(set(self.sigma_s_shift) - set(CONDITIONS))
+        if unknown:
+            raise InputError(
+                f"StudyConfig: sigma_s_shift has unknown conditions {unknown}; "
+                f"expected some of {list(CONDITIONS)}"
+            )
+        for cond, shift in self.sigma_s_shift.items():
+            if not (isinstance(shift, int | float) and math.isfinite(shift)):
+                raise InputError(
+                    f"StudyConfig: sigma_s_shift[{cond!r}] must be a finite number, got {shift!r}"
+                )
+        self.protocol.check_geometry(self.geometry)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dictionary, as recorded in a simulated dataset's provenance."""
+        return _jsonable(
+            {
+                "protocol": self.protocol.to_dict(),
+                "geometry": self.geometry.to_dict(),
+                "papa": self.papa.to_dict(),
+                "population": self.population.to_dict(),
+                "sigma_s_shift": dict(self.sigma_s_shift),
+            }
+        )
+
+
+def simulate_session(
+    session_id: str = "s01",
+    condition: str = "HHI",
+    *,
+    seed: int | np.random.SeedSequence | None = None,
+    config: StudyConfig | None = None,
+) -> Dataset:
+    """Simulate one session.
+
+    Parameters
+    ----------
+    session_id : str
+        Identifier (letters, digits, ``_ . -``).
+    condition : {"HHI", "HAI-deception", "HAI-informed"}
+        Two simulated humans, or a simulated human with PAPA.
+    seed : int or SeedSequence, optional
+        Random seed; ``None`` draws fresh entropy (recorded in the provenance).
+    config : StudyConfig, optional
+        Protocol, geometry and actors; default :class:`StudyConfig`.
+
+    Returns
+    -------
+    Dataset
+        One session's tables (``meta.simulated`` is True; ``meta.provenance`` records the
+        seed, the configuration and every actor's parameters).
+
+    Raises
+    ------
+    InputError
+        For an unknown condition or a malformed session id.
+
+    Examples
+    --------
+    >>> from papa_analysis.simulate.protocol import Protocol
+    >>> ds = simulate_session("s01", "HAI-informed", seed=1,
+    ...                       config=StudyConfig(protocol=Protocol(n_blocks=1, n_trials=5)))
+    >>> ds.participants["kind"].tolist()
+    ['human', 'agent']
+    """
+    config = StudyConfig() if config is None else config
+    _check_condition(condition)
+    root, entropy = _root_seed(seed)
+    tables, actors = _simulate(session_id, condition, root, config)
+    return _dataset(
+        [tables],
+        actors,
+        config,
+        entropy,
+        {"sessions": [[session_id, condition]]},
+        "simulated-session",
+    )
+
+
+def simulate_study(
+    *,
+    n_hhi: int = 10,
+    n_deception: int = 10,
+    n_informed: int = 10,
+    seed: int | None = None,
+    config: StudyConfig | None = None,
+    jobs: int | None = None,
+    executor: Any = None,
+    progress: bool = False,
+    name: str = "simulated-study",
+) -> Dataset:
+    """Simulate a study: ``n_hhi`` HHI pairs and ``n_deception`` + ``n_informed`` HAI sessions.
+
+    The default is the paper's design (10 + 10 + 10 sessions, 2 blocks of 150 trials).
+
+    Parameters
+    ----------
+    n_hhi, n_deception, n_informed : int
+        Sessions per condition (session ids ``hhi01...``, ``dec01...``, ``inf01...``).
+    seed : int, optional
+        Study seed. Session ``k`` (in the order HHI, deception, informed) uses child ``k`` of
+        :func:`papa_analysis.parallel.spawn_seeds`, so results do not depend on ``jobs``.
+        ``None`` draws fresh entropy (recorded in the provenance).
+    config : StudyConfig, optional
+        Protocol, geometry and actors.
+    jobs : int, optional
+        Worker processes (default all cores; 1 = this process).
+    executor : Executor, optional
+        Run sessions on this executor instead (e.g. a ``dask.distributed.Client``).
+    progress : bool
+        Show a progress bar over sessions.
+    name : str
+        Dataset name.
+
+    Returns
+    -------
+    Dataset
+        All sessions' tables, ``meta.simulated`` True.
+
+    Raises
+    ------
+    InputError
+        If a count is negative or all are zero.
+
+    Examples
+    --------
+    >>> from papa_analysis.simulate.protocol import Protocol
+    >>> cfg = StudyConfig(protocol=Protocol(n_blocks=1, n_trials=5))
+    >>> ds = simulate_study(n_hhi=1, n_deception=1, n_informed=0, seed=3, config=cfg, jobs=1)
+    >>> ds.sessions["condition"].tolist()
+    ['HHI', 'HAI-deception']
+    """
+    config = StudyConfig() if config is None else config
+    counts = {"HHI": n_hhi, "HAI-deception": n_deception, "HAI-informed": n_informed}
+    for cond, n in counts.items():
+        if not (isinstance(n, int | np.integer) and not isinstance(n, bool) and n >= 0):
+            raise InputError(
+                f"simulate_study: the number of {cond} sessions must be an integer >= 0, got {n!r}"
+            )
+    if sum(counts.values()) == 0:
+        raise InputError("simulate_study: at least one session is needed (all counts are 0)")
+    if seed is not None and not (isinstance(seed, int | np.integer) and seed >= 0):
+        raise InputError(
+            f"simulate_study: seed must be a non-negative integer or None, got {seed!r}"
+        )
+    specs = [(f"{PREFIXES[cond]}{k + 1:02d}", cond) for cond, n in counts.items() for k in range(n)]
+    root, entropy = _root_seed(seed)
+    seeds = spawn_seeds(root, len(specs))
+    work = [(sid, cond, s, config) for (sid, cond), s in zip(specs, seeds, strict=True)]
+    results = parallel_map(
+        _simulate_task,
+        work,
+        jobs=jobs,
+        executor=executor,
+        progress="simulating sessions" if progress else None,
+    )
+    actors: dict[str, Any] = {}
+    for _, a in results:
+        actors.update(a)
+    design = {"sessions": [list(s) for s in specs], "counts": counts}
+    return _dataset([t for t, _ in results], actors, config, entropy, design, name)
+
+
+def _simulate_task(
+    item: tuple[str, str, np.random.SeedSequence, StudyConfig],
+) -> tuple[dict[str, pd.DataFrame], dict[str, Any]]:
+    return _simulate(*item)
+
+
+def _check_condition(condition: str) -> None:
+    if condition not in CONDITIONS:
+        raise InputError(f"unknown condition {condition!r}; expected one of {list(CONDITIONS)}")
+
+
+def _root_seed(seed: int | np.random.SeedSequence | None) -> tuple[np.random.SeedSequence, Any]:
+    if isinstance(seed, np.random.SeedSequence):
+        return seed, seed.entropy
+    root = np.random.SeedSequence(seed)
+    return root, root.entropy
+
+
+def _simulate(
+    session_id: str, condition: str, seed: np.random.SeedSequence, config: StudyConfig
+) -> tuple[dict[str, pd.DataFrame], dict[str, Any]]:
+    """One session's tables (participants, sessions, blocks, trials, frames) and actors."""
+    _check_condition(condition)
+    plan = config.protocol.blocks()
+    streams = seed.spawn(1 + len(plan))
+    rng = np.random.default_rng(streams[0])
+    shift = float(config.sigma_s_shift.get(condition, 0.0))
+    first = config.population.draw(rng, config.papa, sigma_s_shift=shift)
+    if condition == "HHI":
+        second = config.population.draw(rng, config.papa, sigma_s_shift=shift)
+        ids = (f"{session_id}-p1", f"{session_id}-p2")
+    else:
+        second = config.papa
+        ids = (f"{session_id}-p1", f"{session_id}-papa")
+    people = dict(zip(ids, (first, second), strict=True))
+    block_rows, trial_parts, frame_parts = [], [], []
+    for row, stream in zip(plan.itertuples(index=False), streams[1:], strict=True):
+        on_a, on_b = (ids[1], ids[0]) if row.swap else ids
+        block_rng = np.random.default_rng(stream)
+        schedule = trial_schedule(
+            block_rng, config.geometry, config.protocol, row.n_trials, row.layout
+        )
+        rec, arrays = simulate_block(people[on_a], people[on_b], schedule, config, block_rng)
+        block_rows.append((session_id, row.block, row.phase, on_a, on_b))
+        trial_parts.append(trials_table(session_id, row.block, schedule, rec))
+        frame_parts.append((row.block, arrays))
+    blocks = pd.DataFrame(
+        block_rows, columns=["session_id", "block", "phase", "actor_A", "actor_B"]
+    )
+    tables = {
+        "participants": _participants(people),
+        "sessions": ordered(
+            "sessions",
+            {
+                "session_id": pd.array([session_id], dtype="string"),
+                "condition": pd.array([condition], dtype="string"),
+            },
+        ),
+        "blocks": ordered(
+            "blocks",
+            {
+                c: blocks[c].astype("string") if blocks[c].dtype != np.int64 else blocks[c]
+                for c in blocks.columns
+            },
+        ),
+        "trials": pd.concat(trial_parts, ignore_index=True),
+        "frames": frames_table(session_id, frame_parts),
+    }
+    return tables, {pid: a.to_dict() for pid, a in people.items()}
+
+
+def simulate_block(
+    actor_a: ActorParams,
+    actor_b: ActorParams,
+    schedule: pd.DataFrame,
+    config: StudyConfig,
+    rng: np.random.Generator,
+) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """Run the compiled kernel for one block.
+
+    Parameters
+    ----------
+    actor_a, actor_b : ActorParams
+        The actors on sides A and B.
+    schedule : pandas.DataFrame
+        From :func:`papa_analysis.simulate.protocol.trial_schedule`.
+    config : StudyConfig
+        Protocol and geometry.
+    rng : numpy.random.Generator
+        The block's stream (advanced).
+
+    Returns
+    -------
+    tuple
+        The kernel's trial records ``(n_trials, N_RECORD)`` and the block's frame columns
+        (:func:`papa_analysis.simulate.tables.frames_arrays`).
+    """
+    g, p = config.geometry, config.protocol
+    prm = np.vstack([K.actor_vector(actor_a, g.rest("A")), K.actor_vector(actor_b, g.rest("B"))])
+    targets = np.array([g.target(c) for c in TARGET_COLORS], dtype=float)
+    pass_sets = np.stack([pass_points(g, side, p) for side in SIDES])
+    n = len(schedule)
+    task = np.empty(K.N_TASK)
+    task[K.T_CONTACT], task[K.T_LIFT_H] = g.contact_distance_m, g.lift_height_m
+    task[K.T_LIFT_V], task[K.T_LIFT_PEAK] = p.lift_speed_mps, p.lift_peak_m
+    task[K.T_LIMIT] = p.time_limit_s
+    task[K.T_DT], task[K.T_DT_JIT] = 1.0 / p.update_rate_hz, p.update_jitter
+    task[K.T_LOG_DT], task[K.T_LOG_JIT] = 1.0 / p.log_rate_hz, p.log_jitter
+    task[K.T_FIRST] = p.first_appear_s
+    task[K.T_MAX_TIME] = p.first_appear_s + n * (p.time_limit_s + p.iti_s[1] + 1.0) + 10.0
+    cap = math.ceil(task[K.T_MAX_TIME] * p.log_rate_hz / (1.0 - p.log_jitter)) + 16
+    log_t = np.empty(cap)
+    log_trial = np.empty(cap, dtype=np.int32)
+    log_pos = np.empty((cap, K.N_LOGPOS))
+    log_holder = np.empty(cap, dtype=np.int8)
+    rec = np.full((n, K.N_RECORD), np.nan)
+    fs, ist = K.initial_state(prm)
+    K.ensure_fresh_cache()
+    n_log, status = K.run_block(
+        prm,
+        targets,
+        pass_sets,
+        color_codes(schedule["color"]),
+        schedule[["disc_x", "disc_y"]].to_numpy(dtype=float),
+        schedule["iti_s"].to_numpy(dtype=float),
+        task,
+        fs,
+        ist,
+        rng,
+        log_t,
+        log_trial,
+        log_pos,
+        log_holder,
+        rec,
+    )
+    if status != K.STATUS_OK:
+        raise RuntimeError(f"simulate_block: the kernel stopped with status {status} (a bug)")
+    arrays = frames_arrays(log_t[:n_log], log_trial[:n_log], log_pos[:n_log], log_holder[:n_log])
+    return rec, arrays
+
+
+def _participants(people: dict[str, ActorParams]) -> pd.DataFrame:
+    ids = list(people)
+    actors = list(people.values())
+    return ordered(
+        "participants",
+        {
+            "participant_id": pd.array(ids, dtype="string"),
+            "kind": pd.array([a.kind for a in actors], dtype="string"),
+            "height_m": np.array([a.height_m for a in actors], dtype=float),
+            "arm_length_m": np.array([a.arm_length_m for a in actors], dtype=float),
+            "waist_height_m": np.array([a.waist_height_m for a in actors], dtype=float),
+            "sex": pd.array([a.sex for a in actors], dtype="string"),
+            "age": pd.array([a.age for a in actors], dtype="Int64"),
+        },
+    )
+
+
+def _dataset(
+    parts: list[dict[str, pd.DataFrame]],
+    actors: dict[str, Any],
+    config: StudyConfig,
+    entropy: Any,
+    design: dict[str, Any],
+    name: str,
+) -> Dataset:
+    tables = concat_tables(parts)
+    provenance = {
+        "generator": "papa_analysis.simulate",
+        "version": __version__,
+        "seed": _jsonable(entropy),
+        "design": _jsonable(design),
+        "config": config.to_dict(),
+        "actors": _jsonable(actors),
+    }
+    meta = DatasetMeta(
+        name=name,
+        geometry=config.geometry,
+        nominal_rate_hz=config.protocol.log_rate_hz,
+        evenly_spaced=config.protocol.log_jitter == 0,
+        simulated=True,
+        provenance=provenance,
+    )
+    return Dataset(meta=meta, **tables)
+
+
+def _jsonable(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {str(k): _jsonable(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, np.integer):
+        return int(value)
+    if isinstance(value, np.floating):
+        return float(value)
+    return value
