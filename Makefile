@@ -35,7 +35,7 @@ format: $(STAMP) ## apply ruff formatting and safe fixes
 	$(BIN)/ruff check --fix .
 
 report: $(STAMP) ## simulate the default study (cached) and write the report under reports/
-	$(BIN)/papa report-default --data $(REPORT_DATA) --seed $(REPORT_SEED)
+	$(BIN)/papa report $(REPORT_DATA) --simulate-default --seed $(REPORT_SEED) --out reports/default-study
 
 bench: $(STAMP) ## run every benchmark script and print figures beside their baselines
 	@for b in benchmarks/bench_*.py; do echo "== $$b"; $(BIN)/python $$b || exit 1; done

@@ -1,0 +1,49 @@
+"""``papa report DATA``: the study's analyses on a dataset, as one report."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from papa_analysis.cli._common import add_command
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``report`` subcommand."""
+    parser = add_command(
+        subparsers,
+        "report",
+        "Run every analysis of the study on a dataset and write index.html, report.md, "
+        "figures/, tables/ and provenance.json.",
+        "papa report my-study --out reports/my-study",
+    )
+    parser.add_argument("data", help="dataset folder (holding datapackage.json)")
+    parser.add_argument("--out", help="output folder (default: reports/<dataset name>/)")
+    parser.add_argument("--seed", type=int, default=2019, help="seed of every random step")
+    parser.add_argument(
+        "--jobs", type=int, default=None, help="worker processes (default: all cores)"
+    )
+    parser.add_argument(
+        "--simulate-default",
+        action="store_true",
+        help="first simulate the default study into DATA (reused when already there with the "
+        "same seed and simulator source)",
+    )
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Build the report and print where it is."""
+    from papa_analysis.report.study import ensure_default_study, report_dataset
+
+    if args.simulate_default:
+        made = ensure_default_study(args.data, seed=args.seed, jobs=args.jobs)
+        print(f"{'simulated' if made else 'reusing cached'} default study in {args.data}")
+    result = report_dataset(args.data, args.out, seed=args.seed, jobs=args.jobs)
+    index = Path(result.out) / "index.html"
+    print(f"report written to {index}")
+    timing = ", ".join(f"{r.stage} {r.seconds:.1f} s" for r in result.timings.itertuples())
+    print(f"stage timings: {timing}")
+    if not result.warnings.empty:
+        print(f"{len(result.warnings)} warning(s) listed in the report's last section")
+    return 0

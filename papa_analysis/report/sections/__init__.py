@@ -1,0 +1,1 @@
+"""One module per part of the paper; each exposes ``STAGES``, in the paper's order."""

@@ -1,0 +1,62 @@
+"""What several sections share: the dataset's derived events and plain formatting."""
+
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+import pandas as pd
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+
+from papa_analysis.errors import NotIdentifiableError
+from papa_analysis.events import subtask_segments
+from papa_analysis.events.segments import SubtaskSegments
+from papa_analysis.io.dataset import Dataset
+from papa_analysis.report.runner import Context
+
+ALPHA = 0.05
+
+
+def segments(dataset: Dataset, ctx: Context) -> SubtaskSegments:
+    """Subtask segments of every actor, computed once per report."""
+    return ctx.cached("segments", lambda: subtask_segments(dataset))
+
+
+def experimental(dataset: Dataset) -> Dataset:
+    """Only the experimental blocks (the paper analyses no practice block)."""
+    blocks = dataset.blocks[dataset.blocks["phase"] == "experimental"]
+    if blocks.empty:
+        raise NotIdentifiableError("the dataset has no experimental blocks")
+    if len(blocks) == len(dataset.blocks):
+        return dataset
+    keep = blocks[["session_id", "block"]]
+    return dataset.with_tables(
+        blocks=blocks,
+        trials=dataset.trials.merge(keep, on=["session_id", "block"]),
+        frames=dataset.frames.merge(keep, on=["session_id", "block"]),
+    )
+
+
+def sessions_of(dataset: Dataset, *conditions: str) -> list[str]:
+    """Session ids in the given conditions."""
+    s = dataset.sessions
+    return s.loc[s["condition"].isin(conditions), "session_id"].astype(str).tolist()
+
+
+def new_axes(ncols: int = 1, width: float = 6.0, height: float = 4.0) -> tuple[Figure, list[Axes]]:
+    """A figure with ``ncols`` axes side by side."""
+    fig, axes = plt.subplots(
+        1, ncols, figsize=(width * ncols, height), squeeze=False, layout="constrained"
+    )
+    return fig, list(axes[0])
+
+
+def fmt_p(p: float) -> str:
+    """A p-value as APA prints it."""
+    if pd.isna(p):
+        return "n/a"
+    return "p < .001" if p < 0.001 else f"p = {p:.3f}".replace("0.", ".", 1)
+
+
+def verdict(same: bool) -> str:
+    """The comparison table's verdict word."""
+    return "same" if same else "differs"

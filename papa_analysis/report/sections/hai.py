@@ -1,0 +1,255 @@
+"""HHI vs HAI: division of labour (Table 1), pass percentages (Figure 7), trajectory heat maps
+per condition (Figure 8) and their earth mover's distances at pair and individual level."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from papa_analysis.errors import NotIdentifiableError
+from papa_analysis.heatmaps import (
+    dataset_signatures,
+    mean_emd_per_unit,
+    pairwise_emd,
+    plot_heatmap,
+    trajectory_histogram,
+)
+from papa_analysis.io.dataset import Dataset
+from papa_analysis.report.document import Comparison, Figure, Section, Table, Text
+from papa_analysis.report.runner import Context, Stage
+from papa_analysis.report.sections._common import ALPHA, fmt_p, new_axes, sessions_of, verdict
+from papa_analysis.stats import division_of_labour, emd_comparisons, pass_percentages
+from papa_analysis.stats.measures import GroupComparison
+
+CONDITIONS = ("HHI", "HAI-deception", "HAI-informed")
+
+
+def _require_hai(dataset: Dataset) -> None:
+    if not sessions_of(dataset, "HAI-deception", "HAI-informed"):
+        raise NotIdentifiableError(
+            "the dataset has no HAI sessions, so there is nothing to compare the HHI pairs with"
+        )
+
+
+def _comparison_tables(section: Section, name: str, result: GroupComparison) -> None:
+    for part in ("groups", "anova", "tukey", "bayes", "subgroups"):
+        table = getattr(result, part)
+        if table is not None:
+            section.add(Table(f"{name}_{part}", table, f"{result.measure}: {part}."))
+    if result.notes:
+        section.add(Text("Notes: " + " ".join(result.notes)))
+
+
+def _tukey_p(result: GroupComparison, a: str, b: str) -> tuple[float, float]:
+    """Tukey p of groups a vs b and the mean difference b - a."""
+    t = result.tukey
+    if t is None:
+        return np.nan, np.nan
+    row = t[
+        ((t["group_a"] == a) & (t["group_b"] == b)) | ((t["group_a"] == b) & (t["group_b"] == a))
+    ]
+    if row.empty:
+        return np.nan, np.nan
+    r = row.iloc[0]
+    diff = r["mean_b"] - r["mean_a"] if r["group_a"] == a else r["mean_a"] - r["mean_b"]
+    return float(r["p_tukey"]), float(diff)
+
+
+def build_division(dataset: Dataset, ctx: Context, section: Section) -> None:
+    """Division of labour per pair across conditions, with the JZS Bayesian ANOVA."""
+    _require_hai(dataset)
+    result = division_of_labour(dataset.trials, dataset.blocks, dataset.sessions)
+    section.add(
+        Text(
+            "Per pair: |share of trials in which one actor initiated the pick-up − the "
+            "other's|, in percent, compared across conditions."
+        )
+    )
+    _comparison_tables(section, "division_of_labour", result)
+    if result.anova is None or result.bayes is None:
+        return
+    f, p = float(result.anova["F"].iloc[0]), float(result.anova["p"].iloc[0])
+    bf = float(result.bayes["bf10"].iloc[1])
+    hhi = result.groups.set_index(result.between).loc["HHI"]
+    section.comparisons += [
+        Comparison(
+            "division of labour, HHI pairs (%)",
+            "Section 4.2.1",
+            "M = 10.9, SD = 12.7, N = 10",
+            f"M = {hhi['mean']:.1f}, SD = {hhi['sd']:.1f}, N = {int(hhi['n'])}",
+            verdict(hhi["mean"] < 20),
+            "pairs share the pick-ups (mean difference < 20 %)",
+        ),
+        Comparison(
+            "division of labour across conditions",
+            "Table 1",
+            "BF10 = 0.281 (F(2, 27) = 0.43)",
+            f"BF10 = {bf:.3f} (F({int(result.anova['df_between'].iloc[0])}, "
+            f"{int(result.anova['df_within'].iloc[0])}) = {f:.2f}, {fmt_p(p)})",
+            verdict(p >= ALPHA and bf < 1),
+            "no difference: ANOVA not significant and evidence for the null (BF10 < 1)",
+        ),
+    ]
+
+
+def build_passes(dataset: Dataset, ctx: Context, section: Section) -> None:
+    """Passes per pick-up per actor, by condition (and agents vs humans within HAI)."""
+    _require_hai(dataset)
+    result = pass_percentages(
+        dataset.trials, dataset.blocks, dataset.sessions, dataset.participants
+    )
+    values = result.values
+    fig, (ax,) = new_axes(1, width=6.5)
+    groups = [g for g in CONDITIONS if g in set(values[result.between])]
+    for i, group in enumerate(groups):
+        v = values.loc[values[result.between] == group, result.dv].dropna()
+        ax.bar(i, v.mean(), yerr=v.std(ddof=1) if len(v) > 1 else 0, color="0.6", capsize=4)
+        ax.scatter(np.full(len(v), i) + np.linspace(-0.15, 0.15, len(v)), v, s=10, color="k")
+    ax.set(
+        xticks=range(len(groups)),
+        xticklabels=groups,
+        ylabel="passes per pick-up (%)",
+        title="Pass percentages per actor (mean ± SD)",
+    )
+    section.add(
+        Text(
+            "Per actor: passes / pick-ups in percent; HAI groups hold the human and the "
+            "agent of each session."
+        ),
+        Figure("fig7_pass_percentages", fig, "Pass percentages per condition (cf. Figure 7)."),
+        Table("pass_percentages_values", values, "One row per actor."),
+    )
+    _comparison_tables(section, "pass_percentages", result)
+    if result.anova is None:
+        return
+    p_inf, diff_inf = _tukey_p(result, "HHI", "HAI-informed")
+    humans = result.subgroups
+    section.comparisons.append(
+        Comparison(
+            "pass percentage: HAI-informed vs HHI",
+            "Section 4.2.1, Figure 7",
+            "informed participants pass more than HHI (significant)",
+            f"difference {diff_inf:+.1f} points, Tukey {fmt_p(p_inf)}",
+            verdict(diff_inf > 0 and p_inf < ALPHA),
+            "same when informed > HHI at alpha = .05",
+        )
+    )
+    hhi = result.groups.set_index(result.between).loc["HHI"]
+    section.comparisons.append(
+        Comparison(
+            "HHI pass rate per actor (%)",
+            "Section 4.2.1",
+            "M = 24.4, SD = 18.0, N = 20",
+            f"M = {hhi['mean']:.1f}, SD = {hhi['sd']:.1f}, N = {int(hhi['n'])}",
+            verdict(15 <= hhi["mean"] <= 35),
+            "within the 15-35 % band",
+        )
+    )
+    if humans is not None and not humans.empty:
+        section.add(
+            Table("pass_percentages_by_kind", humans, "Agents and humans within each condition.")
+        )
+
+
+def build_trajectories(dataset: Dataset, ctx: Context, section: Section) -> None:
+    """Heat maps per condition and EMD between trajectory signatures (pair and individual)."""
+    _require_hai(dataset)
+    g = dataset.geometry
+    hhi, hai = sessions_of(dataset, "HHI"), sessions_of(dataset, "HAI-deception", "HAI-informed")
+    if not hhi:
+        raise NotIdentifiableError("the dataset has no HHI sessions")
+    fig, (top, bottom) = new_axes(2, width=6.2)
+    frames = dataset.frames
+    for ax, session, label in (
+        (top, hai[0], "HAI participant with PAPA"),
+        (bottom, hhi[0], "HHI pair"),
+    ):
+        hist = trajectory_histogram(
+            frames[frames["session_id"] == session], bins="figure8", geometry=g
+        )
+        plot_heatmap(hist, ax=ax, geometry=g, title=f"{label} ({session})")
+    section.add(
+        Figure(
+            "fig8_heatmaps_by_condition",
+            fig,
+            "Hand positions on the 150 x 133 grid, 64-level colour map: an HAI session "
+            "and an HHI pair (cf. Figure 8).",
+        )
+    )
+    pair_sig = dataset_signatures(dataset, level="pair")
+    actor_sig = dataset_signatures(dataset, level="actor")
+    pairs = pairwise_emd(pair_sig, within=("condition", "block"), jobs=ctx.jobs, progress=False)
+    actors = pairwise_emd(actor_sig, within=("agent_group", "block"), jobs=ctx.jobs, progress=False)
+    per_pair = mean_emd_per_unit(pairs).assign(level="pair")
+    per_actor = mean_emd_per_unit(actors).assign(level="individual")
+    section.add(
+        Text(
+            "Signatures: 50 x 62 histograms of hand positions per block, per pair and per "
+            "actor; EMD with city-block ground distance between signatures of the same "
+            "block and group, in metres; each unit's mean EMD to the others is averaged "
+            "over blocks (the paper prints a different unit, so only directions and "
+            "significance are compared)."
+        ),
+        Table(
+            "emd_pairwise_pair_level", pairs, "EMD between pairs of the same condition and block."
+        ),
+        Table(
+            "emd_pairwise_individual_level",
+            actors,
+            "EMD between actors of the same group and block.",
+        ),
+    )
+    for level, per_unit, group in (
+        ("pair", per_pair, "condition"),
+        ("individual", per_actor, "agent_group"),
+    ):
+        result = emd_comparisons(per_unit.drop(columns="level"), group=group)["emd"]
+        _comparison_tables(section, f"emd_{level}", result)
+        _emd_verdicts(section, level, result)
+
+
+def _emd_verdicts(section: Section, level: str, result: GroupComparison) -> None:
+    if result.anova is None:
+        return
+    f, p = float(result.anova["F"].iloc[0]), float(result.anova["p"].iloc[0])
+    df = f"F({int(result.anova['df_between'].iloc[0])}, {int(result.anova['df_within'].iloc[0])})"
+    if level == "pair":
+        others, base, printed = (
+            ("HAI-deception", "HAI-informed"),
+            "HHI",
+            "F(2, 27) = 11.512, p < .001",
+        )
+    else:
+        others, base, printed = (
+            ("agent in HAI", "human in HAI"),
+            "human in HHI",
+            "F(2, 57) = 15.908, p < .001",
+        )
+    contrasts = [_tukey_p(result, base, o) for o in others]
+    more_variable = all(d < 0 and q < ALPHA for q, d in contrasts)
+    section.comparisons.append(
+        Comparison(
+            f"EMD, {level} level: HHI more variable than each HAI group",
+            "Section 4.2.2",
+            printed,
+            f"{df} = {f:.2f}, {fmt_p(p)}; Tukey "
+            + ", ".join(
+                f"{base} vs {o}: {fmt_p(q)}" for o, (q, _) in zip(others, contrasts, strict=True)
+            ),
+            verdict(p < ALPHA and more_variable),
+            "same when the ANOVA and both HHI contrasts are significant with HHI the larger",
+        )
+    )
+
+
+STAGES = [
+    Stage("division", "Division of labour (HHI vs HAI)", "Section 4.2.1, Table 1", build_division),
+    Stage(
+        "pass-percentages", "Pass percentages (HHI vs HAI)", "Section 4.2.1, Figure 7", build_passes
+    ),
+    Stage(
+        "trajectories",
+        "Trajectory heat maps and EMD (HHI vs HAI)",
+        "Section 4.2.2, Figure 8",
+        build_trajectories,
+    ),
+]

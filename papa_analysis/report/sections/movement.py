@@ -1,0 +1,108 @@
+"""HHI movement: an example pair's heat map (Figure 5 left), speed profiles (Figure 5 right),
+peak-speed summaries and the 14-subtask table with the distance-speed correlation."""
+
+from __future__ import annotations
+
+from papa_analysis.errors import NotIdentifiableError
+from papa_analysis.heatmaps import plot_heatmap, trajectory_histogram
+from papa_analysis.io.dataset import Dataset
+from papa_analysis.kinematics import (
+    distance_speed_correlation,
+    group_profiles,
+    peak_summary,
+    plot_speed_profile,
+    segment_profiles,
+    subtask_table,
+)
+from papa_analysis.report.document import Comparison, Figure, Section, Table, Text
+from papa_analysis.report.runner import Context, Stage
+from papa_analysis.report.sections._common import (
+    ALPHA,
+    fmt_p,
+    new_axes,
+    segments,
+    sessions_of,
+    verdict,
+)
+
+
+def build(dataset: Dataset, ctx: Context, section: Section) -> None:
+    """Movement analyses on the HHI sessions, as in the paper's section 2.2.2."""
+    hhi = sessions_of(dataset, "HHI")
+    if not hhi:
+        raise NotIdentifiableError("the dataset has no HHI sessions")
+    segs = segments(dataset, ctx).segments
+    segs = segs[segs["session_id"].isin(hhi)]
+    frames = dataset.frames[dataset.frames["session_id"].isin(hhi)]
+    profiles = segment_profiles(frames, segs)
+    example = hhi[0]
+    hist = trajectory_histogram(
+        frames[frames["session_id"] == example], bins="figure5", geometry=dataset.geometry
+    )
+    fig, (left, right) = new_axes(2, width=6.2)
+    plot_heatmap(hist, ax=left, geometry=dataset.geometry, title=f"pair {example}")
+    group = group_profiles(profiles)
+    drawn = plot_speed_profile(group[group["subtask"] == "pickup-to-target"], ax=right)
+    peaks = peak_summary(profiles)
+    table = subtask_table(profiles)
+    corr = distance_speed_correlation(table)
+    section.add(
+        Text(
+            f"Subtask movements of the {len(hhi)} HHI pairs: {len(segs)} segments. Speed is "
+            "the central difference of position on the recorded time stamps, each segment "
+            "normalised to 512 samples; profiles are averaged per participant, then across "
+            "participants with a t-based 95 % confidence band."
+        ),
+        Figure(
+            "fig5_heatmap_and_profile",
+            fig,
+            f"Left: hand positions of pair {example} on the 125 x 108 grid, 64-level colour "
+            "map (cf. Figure 5 left). Right: mean pick-up-to-target speed across "
+            "participants with 95 % band (cf. Figure 5 right).",
+        ),
+        Table("speed_profile_pickup_to_target", drawn, "The profile drawn, per normalised time."),
+        Table(
+            "peak_speed_summary",
+            peaks,
+            "Peak speed and its relative time, ours beside the paper's.",
+        ),
+        Table("subtask_table", table, "The 14 subtask types (7 subtasks x 2 sides)."),
+        Table(
+            "distance_peak_speed_correlation",
+            corr,
+            "Pearson correlation of mean straight-line distance and mean peak speed across "
+            "subtask types.",
+        ),
+    )
+    stat = peaks.set_index("statistic")["value"]
+    r, p = float(corr["r"].iloc[0]), float(corr["p"].iloc[0])
+    peak_time = float(stat["peak_time_mean"])
+    section.comparisons += [
+        Comparison(
+            "mean peak speed of subtask movements (m/s)",
+            "Section 2.2.2",
+            "1.231",
+            f"{stat['peak_speed_mean']:.3f}",
+            verdict(1.0 <= stat["peak_speed_mean"] <= 1.45),
+            "same when within the calibration band 1.0-1.45 m/s",
+        ),
+        Comparison(
+            "relative time of peak speed (mean)",
+            "Section 2.2.2",
+            "57 % (SD 15 %)",
+            f"{100 * peak_time:.0f} % (SD {100 * stat['peak_time_sd']:.0f} %)",
+            verdict(0.4 <= peak_time <= 0.7),
+            "bell-shaped profiles peaking mid-movement (40-70 %)",
+        ),
+        Comparison(
+            "distance vs peak speed across subtask types",
+            "Section 2.2.2",
+            "r(14) = 0.89, p < .001",
+            f"r({int(corr['n_types'].iloc[0])}) = {r:.2f}, {fmt_p(p)}",
+            verdict(r > 0 and p < ALPHA),
+            "same sign and significance at .05",
+        ),
+    ]
+
+
+STAGES = [Stage("movement", "Movement (HHI)", "Section 2.2.2, Figure 5", build)]

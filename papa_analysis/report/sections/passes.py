@@ -1,0 +1,118 @@
+"""HHI pass locations: gap statistic per pair and side (Figure 4), chosen k, centres."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from papa_analysis.clustering import figure4_data, mean_pass_location, pass_location_clusters
+from papa_analysis.errors import NotIdentifiableError
+from papa_analysis.geometry import SIDES
+from papa_analysis.heatmaps.plot import draw_layout
+from papa_analysis.io.dataset import Dataset
+from papa_analysis.report.document import Comparison, Figure, Section, Table, Text
+from papa_analysis.report.runner import Context, Stage
+from papa_analysis.report.sections._common import new_axes, sessions_of, verdict
+
+#: The paper's mean pass locations (section 2.2.1); its x origin is not stated.
+PAPER_CENTRES = {"A": (0.24, 0.62), "B": (0.33, 0.18)}
+
+
+def build(dataset: Dataset, ctx: Context, section: Section) -> None:
+    """Cluster each HHI pair's pass locations per passing side."""
+    hhi = sessions_of(dataset, "HHI")
+    if not hhi:
+        raise NotIdentifiableError("the dataset has no HHI sessions")
+    trials = dataset.trials[dataset.trials["session_id"].isin(hhi)]
+    if not trials["passed"].fillna(False).any():
+        raise NotIdentifiableError("no HHI trial has a pass")
+    clusters = pass_location_clusters(
+        trials, blocks=dataset.blocks, random_state=ctx.seed, jobs=ctx.jobs, progress=False
+    )
+    fig4 = figure4_data(clusters.gaps)
+    fig, axes = new_axes(3, width=4.6)
+    for ax, side in zip(axes[:2], SIDES, strict=True):
+        rows = fig4[fig4["side"] == side]
+        ax.bar(rows["k"], rows["mean_gap"], yerr=rows["sd_gap"], color="0.55", capsize=4)
+        ax.set(
+            xlabel="number of clusters k",
+            ylabel="mean gap",
+            xticks=[1, 2, 3],
+            title=f"passes from side {side}",
+        )
+    draw_layout(axes[2], dataset.geometry)
+    centres = clusters.centres
+    for side, marker in zip(SIDES, ("o", "s"), strict=True):
+        pts = centres[centres["side"] == side]
+        axes[2].scatter(
+            pts["x"],
+            pts["y"],
+            s=12 + 2 * pts["n"],
+            marker=marker,
+            alpha=0.7,
+            label=f"passes from {side}",
+        )
+    axes[2].legend(fontsize=7, loc="center")
+    axes[2].set_title("cluster centres (chosen k)")
+    choice = clusters.choice
+    decided = choice.dropna(subset=["k_globalmax"])
+    share_k1 = float((decided["k_globalmax"] == 1).mean()) if len(decided) else np.nan
+    per_side = (
+        decided.assign(k1=decided["k_globalmax"] == 1)
+        .groupby("side")
+        .agg(pairs=("session_id", "nunique"), k1=("k1", "sum"))
+        .reset_index()
+    )
+    locations = mean_pass_location(trials, dataset.geometry, blocks=dataset.blocks)
+    paper = pd.DataFrame(
+        [{"side": s, "paper_x": x, "paper_y": y} for s, (x, y) in PAPER_CENTRES.items()]
+    )
+    section.add(
+        Text(
+            f"Pass (release) locations of each HHI pair, separately for each passing side, "
+            f"clustered by k-means for k = 1..3; the number of clusters is the k of largest gap "
+            f"(the paper's rule), with reference sets uniform over the principal-component box "
+            f"(as R cluster::clusGap, B = 100). {len(decided)} pair-sides had enough passes."
+        ),
+        Figure(
+            "fig4_gap_values",
+            fig,
+            "Mean gap (± SD over pairs) for k = 1..3, passes from side A and B (cf. Figure 4); "
+            "right: cluster centres over the table, marker size by number of passes.",
+        ),
+        Table("pass_clusters_choice", choice, "Chosen k per pair and side, for every rule."),
+        Table(
+            "pass_clusters_k1_by_side", per_side, "Pair-sides where the largest gap is at k = 1."
+        ),
+        Table(
+            "pass_locations_mean",
+            locations.merge(paper, on="side", how="left"),
+            "Mean pass location per passing side beside the receiver's rest position and "
+            "the paper's reported centres.",
+        ),
+    )
+    section.comparisons += [
+        Comparison(
+            "pair-sides whose pass locations form one cluster (largest gap at k = 1)",
+            "Section 2.2.1",
+            "side A 8/8, side B 7/9 pairs",
+            ", ".join(f"side {r.side} {r.k1}/{r.pairs}" for r in per_side.itertuples()),
+            verdict(share_k1 > 0.5),
+            "same when most pair-sides choose k = 1",
+        ),
+        *[
+            Comparison(
+                f"mean pass location from side {r.side} (m)",
+                "Section 2.2.1",
+                f"({PAPER_CENTRES[r.side][0]}, {PAPER_CENTRES[r.side][1]})",
+                f"({r.x:.2f}, {r.y:.2f}), "
+                f"{r.distance_to_receiver_rest:.2f} m from the receiver's rest",
+                verdict(r.distance_to_receiver_rest < 0.25),
+                "the paper's conclusion: passes land near the receiver's resting hand",
+            )
+            for r in locations.itertuples()
+        ],
+    ]
+
+
+STAGES = [Stage("passes", "Pass locations (HHI)", "Section 2.2.1, Figure 4", build)]

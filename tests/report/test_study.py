@@ -1,0 +1,95 @@
+"""The study report on a small simulated dataset: every section present, none faked."""
+
+from __future__ import annotations
+
+import json
+
+import pandas as pd
+import pytest
+
+from papa_analysis.cli import main
+from papa_analysis.io import save_dataset
+from papa_analysis.report.study import STAGES, ensure_default_study, report_dataset
+from papa_analysis.simulate import Protocol, StudyConfig, simulate_study
+
+
+@pytest.fixture(scope="module")
+def small_study(tmp_path_factory):
+    config = StudyConfig(protocol=Protocol(n_blocks=2, n_trials=40))
+    ds = simulate_study(
+        n_hhi=3, n_deception=2, n_informed=2, seed=5, config=config, jobs=1, name="small-study"
+    )
+    return save_dataset(ds, tmp_path_factory.mktemp("data") / "small-study")
+
+
+def test_every_section_is_present(small_study, tmp_path):
+    result = report_dataset(small_study, tmp_path / "report", seed=1, jobs=1, progress=False)
+    md = (result.out / "report.md").read_text()
+    for stage in STAGES:
+        assert f"## {stage.title}" in md, stage.title
+    assert "## Paper vs this dataset" in md and "## Warnings from the analyses" in md
+    assert "SIMULATED data" in md
+    for fig in (
+        "fig2_potentials_hysteresis",
+        "fig4_gap_values",
+        "fig5_heatmap_and_profile",
+        "fig7_pass_percentages",
+        "fig8_heatmaps_by_condition",
+    ):
+        assert (result.out / "figures" / f"{fig}.png").stat().st_size > 10_000, fig
+    table = pd.read_csv(result.out / "tables" / "paper_vs_dataset.csv")
+    assert set(table["verdict"]) <= {"same", "differs", "n/a"}
+    assert len(table) >= 10
+    # nothing typed in: every value cell was computed from this dataset or the model
+    assert table["value"].notna().all()
+    prov = json.loads((result.out / "provenance.json").read_text())
+    assert prov["dataset_simulated"] is True
+    missing = [s.key for s in result.sections for b in s.blocks if type(b).__name__ == "Missing"]
+    # the small study has no questionnaire; everything else must be computed
+    assert missing == ["questionnaire"]
+
+
+def test_dataset_without_hai_says_why(small_study, tmp_path):
+    from papa_analysis.io import load_dataset
+
+    ds = load_dataset(small_study)
+    hhi = ds.sessions[ds.sessions["condition"] == "HHI"]
+    keep = set(hhi["session_id"])
+    sub = ds.with_tables(
+        sessions=hhi,
+        blocks=ds.blocks[ds.blocks["session_id"].isin(keep)],
+        trials=ds.trials[ds.trials["session_id"].isin(keep)],
+        frames=ds.frames[ds.frames["session_id"].isin(keep)],
+        participants=ds.participants[ds.participants["participant_id"].str.startswith("hhi")],
+    )
+    path = save_dataset(sub, tmp_path / "hhi-only")
+    result = report_dataset(path, tmp_path / "r", progress=False, jobs=1)
+    md = (result.out / "report.md").read_text()
+    assert md.count("the dataset has no HAI sessions") == 3
+
+
+def test_cli_report(small_study, tmp_path, capsys):
+    assert main(["report", str(small_study), "--out", str(tmp_path / "cli"), "--jobs", "1"]) == 0
+    assert "report written to" in capsys.readouterr().out
+    assert (tmp_path / "cli" / "index.html").exists()
+
+
+def test_default_study_cache_is_reused(tmp_path, monkeypatch):
+    calls = []
+
+    def fake(**kwargs):
+        calls.append(kwargs)
+        return simulate_study(
+            n_hhi=1,
+            n_deception=0,
+            n_informed=0,
+            seed=kwargs["seed"],
+            config=StudyConfig(protocol=Protocol(n_blocks=1, n_trials=5)),
+            name="default-study",
+        )
+
+    monkeypatch.setattr("papa_analysis.simulate.simulate_study", fake)
+    assert ensure_default_study(tmp_path / "d", seed=3) is True
+    assert ensure_default_study(tmp_path / "d", seed=3) is False
+    assert ensure_default_study(tmp_path / "d", seed=4) is True
+    assert len(calls) == 2
