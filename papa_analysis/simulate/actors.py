@@ -44,9 +44,9 @@ SOURCES: dict[str, str] = {
     "delta_s_cv": "assumption: between-person spread of the pass-decision gain, 20 %",
     "reaction_delay_s": "assumption: choice-reaction times of young adults, about 0.35 s",
     "contact_pause_s": (
-        "assumption: the hand pauses on contact with the disc and on placing it (aiming a "
-        "hand-held sensor at a virtual disc); calibrated with the inter-trial delay to the "
-        "paper's 10-15 minute blocks"
+        "assumption: the hand pauses on placing a disc (aiming a hand-held sensor at a "
+        "virtual target); calibrated with the inter-trial delay to the paper's 10-15 minute "
+        "blocks"
     ),
     "drive_noise_sd": (
         "assumption: large enough that two actors who both hold back on a disc equidistant "
@@ -63,6 +63,11 @@ SOURCES: dict[str, str] = {
     "vmax_cv": "assumption: movement-to-movement variability of peak speed, 8 %",
     "reaction_delay_sd_s": "assumption: trial-to-trial spread of reaction times",
     "rest_aim_sd_m": "assumption: the hand returns near, not exactly to, its rest position",
+    "pass_scatter_m": (
+        "assumption: most participants released passes in a single location (paper, section "
+        "3.2; k = 1 for most pairs, section 2.2.1), scattered by about 2 cm"
+    ),
+    "grasp_pause_s": "assumption: the disc attaches on contact (paper, 2.1.3); a brief stop",
 }
 
 
@@ -105,6 +110,9 @@ class NoiseParams:
     urgency_per_s : float
         Growth rate of the urgency subtracted from the pick-up drive while a disc lies
         untouched, 1/s.
+    pass_scatter_m : float
+        SD of each coordinate of a human's release point around that human's preferred pass
+        point, m. Zero (PAPA) means every pass draws a point uniformly from the pass set.
 
     Examples
     --------
@@ -120,6 +128,7 @@ class NoiseParams:
     rest_aim_sd_m: float = 0.0
     reaction_delay_sd_s: float = 0.0
     urgency_per_s: float = 0.0
+    pass_scatter_m: float = 0.0
 
     def __post_init__(self) -> None:
         checks = {
@@ -150,7 +159,12 @@ class ActorParams:
         Mean delay between a task event (disc appears, is picked up or released by the
         coactor) and the actor's response, s.
     contact_pause_s : float
-        Pause of the hand after it picks a disc up or places it, s.
+        Pause of the hand after it places a disc at its target, s.
+    grasp_pause_s : float
+        Pause of the hand when it picks a disc up (the disc attaches on contact), s.
+    pass_preference : float
+        Where in the pass set (as a fraction of its points, in [0, 1)) this actor's preferred
+        pass point lies; used when ``noise.pass_scatter_m > 0``.
     sex : {"F", "M"} or None
     age : int or None
 
@@ -169,6 +183,8 @@ class ActorParams:
     noise: NoiseParams = field(default_factory=NoiseParams)
     reaction_delay_s: float = 0.0
     contact_pause_s: float = 0.0
+    grasp_pause_s: float = 0.0
+    pass_preference: float = 0.5
     sex: str | None = None
     age: int | None = None
 
@@ -201,6 +217,16 @@ class ActorParams:
                     self.contact_pause_s,
                     _finite(self.contact_pause_s) and self.contact_pause_s >= 0,
                     "a finite number >= 0",
+                ),
+                "grasp_pause_s": (
+                    self.grasp_pause_s,
+                    _finite(self.grasp_pause_s) and self.grasp_pause_s >= 0,
+                    "a finite number >= 0",
+                ),
+                "pass_preference": (
+                    self.pass_preference,
+                    _finite(self.pass_preference) and 0 <= self.pass_preference < 1,
+                    "in [0, 1)",
                 ),
                 "sex": (self.sex, self.sex in (None, "F", "M"), "None, 'F' or 'M'"),
             },
@@ -235,8 +261,8 @@ def papa_actor(
     -------
     ActorParams
         Height 1.70 m, arm length 0.332 x 1.70 m, waist 0.530 x 1.70 m, no noise, and the
-        simulated humans' mean reaction delay (0.35 s) and contact pause (0.45 s), so that
-        neither partner has a systematic head start.
+        simulated humans' mean reaction delay (0.35 s), placement pause (0.55 s) and grasp
+        pause (0.05 s), so that neither partner has a systematic head start.
 
     Examples
     --------
@@ -252,7 +278,8 @@ def papa_actor(
         movement=MovementParams() if movement is None else movement,
         decision=DecisionParams() if decision is None else decision,
         reaction_delay_s=0.35,
-        contact_pause_s=0.45,
+        contact_pause_s=0.55,
+        grasp_pause_s=0.05,
     )
 
 
@@ -284,8 +311,8 @@ class HumanPopulation:
         Between-person CV of ``delta_s``.
     reaction_delay_s : tuple of float
         Mean and between-person SD of the individual mean reaction delay (s).
-    contact_pause_s : float
-        Pause after a pick-up or a placement (s).
+    contact_pause_s, grasp_pause_s : float
+        Pause after a placement and at a pick-up (s).
     noise : NoiseParams
         Within-person noise.
 
@@ -310,7 +337,8 @@ class HumanPopulation:
     sigma_s_sd: float = 0.04
     delta_s_cv: float = 0.20
     reaction_delay_s: tuple[float, float] = (0.35, 0.05)
-    contact_pause_s: float = 0.45
+    contact_pause_s: float = 0.55
+    grasp_pause_s: float = 0.05
     noise: NoiseParams = field(
         default_factory=lambda: NoiseParams(
             drive_noise_sd=0.25,
@@ -321,6 +349,7 @@ class HumanPopulation:
             rest_aim_sd_m=0.015,
             reaction_delay_sd_s=0.05,
             urgency_per_s=0.3,
+            pass_scatter_m=0.02,
         )
     )
 
@@ -337,7 +366,7 @@ class HumanPopulation:
             _finite(self.p_female) and 0 <= self.p_female <= 1,
             "a probability in [0, 1]",
         )
-        for name in ("arm_to_height", "waist_to_height", "contact_pause_s"):
+        for name in ("arm_to_height", "waist_to_height", "contact_pause_s", "grasp_pause_s"):
             value = getattr(self, name)
             checks[name] = (value, _finite(value) and value >= 0, "a finite number >= 0")
         for name in ("height_female_m", "height_male_m", "reaction_delay_s"):
@@ -399,6 +428,8 @@ class HumanPopulation:
             noise=self.noise,
             reaction_delay_s=max(0.1, float(rng.normal(rt_mean, rt_sd))),
             contact_pause_s=self.contact_pause_s,
+            grasp_pause_s=self.grasp_pause_s,
+            pass_preference=float(rng.random()),
             sex="F" if female else "M",
             age=int(rng.integers(self.age_years[0], self.age_years[1] + 1)),
         )

@@ -28,7 +28,9 @@ are. A hand at a standstill has no heading: a movement from standstill starts ai
 goal (plus an aiming error for humans), so equation (1) shapes turns during movements. A
 reaction delay holds an actor's previous goal after an event (disc appears, coactor picks up
 or releases); the decision itself integrates throughout, so the delay postpones the
-response, not the perception. A hand pauses after it picks up or places a disc.
+response, not the perception. A hand stops briefly as it picks a disc up (the disc attaches
+on contact) and pauses after it places one. PAPA draws each pass point uniformly from the
+pass set; a human releases around a preferred point of its own.
 
 Decisions for both actors are computed from the state at time ``t`` before either moves, so
 neither sees the other's future. Decision states persist across updates and trials
@@ -81,7 +83,8 @@ P_VMAX, P_KV, P_BV, P_KG, P_BG, P_C1, P_C2, P_TOL = 0, 1, 2, 3, 4, 5, 6, 7
 P_REACH, P_DELTA_P, P_SIGMA_P, P_SIGMA_S, P_DELTA_S, P_NSTEPS, P_STEP = 8, 9, 10, 11, 12, 13, 14
 P_ETA_SD, P_ETA_TAU, P_HEAD_DIFF, P_HEAD0_SD, P_VMAX_CV, P_REST_SD = 15, 16, 17, 18, 19, 20
 P_RT, P_RT_SD, P_PAUSE, P_REST_X, P_REST_Y, P_URGENCY = 21, 22, 23, 24, 25, 26
-N_PARAM = 27
+P_GRASP, P_PASS_SD, P_PASS_PREF = 27, 28, 29
+N_PARAM = 30
 # --- task scalars ----------------------------------------------------------------------
 T_CONTACT, T_LIFT_H, T_LIFT_V, T_LIFT_PEAK, T_LIMIT = 0, 1, 2, 3, 4
 T_DT, T_DT_JIT, T_LOG_DT, T_LOG_JIT, T_FIRST, T_MAX_TIME = 5, 6, 7, 8, 9, 10
@@ -122,6 +125,8 @@ def actor_vector(actor: ActorParams, rest: tuple[float, float]) -> np.ndarray:
     )
     row[P_REST_X], row[P_REST_Y] = rest
     row[P_URGENCY] = n.urgency_per_s
+    row[P_GRASP] = actor.grasp_pause_s
+    row[P_PASS_SD], row[P_PASS_PREF] = n.pass_scatter_m, actor.pass_preference
     return row
 
 
@@ -345,11 +350,18 @@ def _pick_up(
     wi[WI_HOLDER] = i
     w[W_OX] = w[W_DX] - fs[i, F_X]
     w[W_OY] = w[W_DY] - fs[i, F_Y]
-    fs[i, F_BUSY] = t + prm[i, P_PAUSE]
+    fs[i, F_BUSY] = t + prm[i, P_GRASP]
     ist[i, I_MOVING] = 0
     fs[i, F_V] = fs[i, F_DV] = fs[i, F_DPHI] = 0.0
-    k = rng.integers(0, pass_sets.shape[1])
-    fs[i, F_PASSX], fs[i, F_PASSY] = pass_sets[c, k, 0], pass_sets[c, k, 1]
+    n_points = pass_sets.shape[1]
+    if prm[i, P_PASS_SD] > 0.0:
+        # a human releases around a preferred point of its own (one cluster per passer)
+        k = min(int(prm[i, P_PASS_PREF] * n_points), n_points - 1)
+        fs[i, F_PASSX] = pass_sets[c, k, 0] + rng.normal(0.0, prm[i, P_PASS_SD])
+        fs[i, F_PASSY] = pass_sets[c, k, 1] + rng.normal(0.0, prm[i, P_PASS_SD])
+    else:
+        k = rng.integers(0, n_points)
+        fs[i, F_PASSX], fs[i, F_PASSY] = pass_sets[c, k, 0], pass_sets[c, k, 1]
     ist[0, I_COMMITTED] = ist[1, I_COMMITTED] = 0
     if wi[WI_FIRST] < 0:
         wi[WI_FIRST] = i

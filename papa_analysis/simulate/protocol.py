@@ -110,7 +110,7 @@ class Protocol:
     log_rate_hz: float = 70.0
     log_jitter: float = 0.1
     first_appear_s: float = 1.0
-    iti_s: tuple[float, float] = (0.6, 1.2)
+    iti_s: tuple[float, float] = (0.7, 1.4)
     time_limit_s: float = 20.0
     lift_speed_mps: float = 0.5
     lift_peak_m: float = 0.08
