@@ -38,7 +38,7 @@ SOURCES: dict[str, str] = {
     "v_max_cv": "assumption: between-person spread of V_max (paper's peak-speed IQR 0.92-1.37)",
     "sigma_s_offset": (
         "calibrated: humans' reaches are on average a little shorter than PAPA's and the pass "
-        "rate is convex in sigma_s; +0.06 brings the HHI mean near the paper's 24.4 %"
+        "rate is convex in sigma_s; +0.07 brings the HHI mean near the paper's 24.4 %"
     ),
     "sigma_s_sd": "assumption: per-participant pass rates spread like the paper's (SD 18 %)",
     "delta_s_cv": "assumption: between-person spread of the pass-decision gain, 20 %",
@@ -68,6 +68,10 @@ SOURCES: dict[str, str] = {
         "3.2; k = 1 for most pairs, section 2.2.1), scattered by about 2 cm"
     ),
     "grasp_pause_s": "assumption: the disc attaches on contact (paper, 2.1.3); a brief stop",
+    "pass_offset_sd_m": (
+        "assumption: both members of a pair released near the same point when passing from "
+        "the same side (one cluster per pair and side, paper 2.2.1)"
+    ),
 }
 
 
@@ -162,9 +166,9 @@ class ActorParams:
         Pause of the hand after it places a disc at its target, s.
     grasp_pause_s : float
         Pause of the hand when it picks a disc up (the disc attaches on contact), s.
-    pass_preference : float
-        Where in the pass set (as a fraction of its points, in [0, 1)) this actor's preferred
-        pass point lies; used when ``noise.pass_scatter_m > 0``.
+    pass_offset_m : tuple of float
+        This actor's preferred pass point relative to the centre of the pass set, m; used
+        when ``noise.pass_scatter_m > 0``.
     sex : {"F", "M"} or None
     age : int or None
 
@@ -184,7 +188,7 @@ class ActorParams:
     reaction_delay_s: float = 0.0
     contact_pause_s: float = 0.0
     grasp_pause_s: float = 0.0
-    pass_preference: float = 0.5
+    pass_offset_m: tuple[float, float] = (0.0, 0.0)
     sex: str | None = None
     age: int | None = None
 
@@ -223,10 +227,10 @@ class ActorParams:
                     _finite(self.grasp_pause_s) and self.grasp_pause_s >= 0,
                     "a finite number >= 0",
                 ),
-                "pass_preference": (
-                    self.pass_preference,
-                    _finite(self.pass_preference) and 0 <= self.pass_preference < 1,
-                    "in [0, 1)",
+                "pass_offset_m": (
+                    self.pass_offset_m,
+                    len(self.pass_offset_m) == 2 and all(_finite(v) for v in self.pass_offset_m),
+                    "two finite numbers (dx, dy)",
                 ),
                 "sex": (self.sex, self.sex in (None, "F", "M"), "None, 'F' or 'M'"),
             },
@@ -313,6 +317,9 @@ class HumanPopulation:
         Mean and between-person SD of the individual mean reaction delay (s).
     contact_pause_s, grasp_pause_s : float
         Pause after a placement and at a pick-up (s).
+    pass_offset_sd_m : float
+        Between-person SD of each coordinate of the preferred pass point around the centre
+        of the pass set (m).
     noise : NoiseParams
         Within-person noise.
 
@@ -333,12 +340,13 @@ class HumanPopulation:
     age_years: tuple[int, int] = (18, 28)
     v_max_cv: float = 0.10
     gain_cv: float = 0.10
-    sigma_s_offset: float = 0.06
+    sigma_s_offset: float = 0.07
     sigma_s_sd: float = 0.04
     delta_s_cv: float = 0.20
     reaction_delay_s: tuple[float, float] = (0.35, 0.05)
     contact_pause_s: float = 0.55
     grasp_pause_s: float = 0.05
+    pass_offset_sd_m: float = 0.015
     noise: NoiseParams = field(
         default_factory=lambda: NoiseParams(
             drive_noise_sd=0.25,
@@ -366,7 +374,13 @@ class HumanPopulation:
             _finite(self.p_female) and 0 <= self.p_female <= 1,
             "a probability in [0, 1]",
         )
-        for name in ("arm_to_height", "waist_to_height", "contact_pause_s", "grasp_pause_s"):
+        for name in (
+            "arm_to_height",
+            "waist_to_height",
+            "contact_pause_s",
+            "grasp_pause_s",
+            "pass_offset_sd_m",
+        ):
             value = getattr(self, name)
             checks[name] = (value, _finite(value) and value >= 0, "a finite number >= 0")
         for name in ("height_female_m", "height_male_m", "reaction_delay_s"):
@@ -429,7 +443,10 @@ class HumanPopulation:
             reaction_delay_s=max(0.1, float(rng.normal(rt_mean, rt_sd))),
             contact_pause_s=self.contact_pause_s,
             grasp_pause_s=self.grasp_pause_s,
-            pass_preference=float(rng.random()),
+            pass_offset_m=(
+                float(rng.normal(0.0, self.pass_offset_sd_m)),
+                float(rng.normal(0.0, self.pass_offset_sd_m)),
+            ),
             sex="F" if female else "M",
             age=int(rng.integers(self.age_years[0], self.age_years[1] + 1)),
         )

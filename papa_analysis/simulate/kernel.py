@@ -83,8 +83,8 @@ P_VMAX, P_KV, P_BV, P_KG, P_BG, P_C1, P_C2, P_TOL = 0, 1, 2, 3, 4, 5, 6, 7
 P_REACH, P_DELTA_P, P_SIGMA_P, P_SIGMA_S, P_DELTA_S, P_NSTEPS, P_STEP = 8, 9, 10, 11, 12, 13, 14
 P_ETA_SD, P_ETA_TAU, P_HEAD_DIFF, P_HEAD0_SD, P_VMAX_CV, P_REST_SD = 15, 16, 17, 18, 19, 20
 P_RT, P_RT_SD, P_PAUSE, P_REST_X, P_REST_Y, P_URGENCY = 21, 22, 23, 24, 25, 26
-P_GRASP, P_PASS_SD, P_PASS_PREF = 27, 28, 29
-N_PARAM = 30
+P_GRASP, P_PASS_SD, P_PASS_DX, P_PASS_DY = 27, 28, 29, 30
+N_PARAM = 31
 # --- task scalars ----------------------------------------------------------------------
 T_CONTACT, T_LIFT_H, T_LIFT_V, T_LIFT_PEAK, T_LIMIT = 0, 1, 2, 3, 4
 T_DT, T_DT_JIT, T_LOG_DT, T_LOG_JIT, T_FIRST, T_MAX_TIME = 5, 6, 7, 8, 9, 10
@@ -126,7 +126,8 @@ def actor_vector(actor: ActorParams, rest: tuple[float, float]) -> np.ndarray:
     row[P_REST_X], row[P_REST_Y] = rest
     row[P_URGENCY] = n.urgency_per_s
     row[P_GRASP] = actor.grasp_pause_s
-    row[P_PASS_SD], row[P_PASS_PREF] = n.pass_scatter_m, actor.pass_preference
+    row[P_PASS_SD] = n.pass_scatter_m
+    row[P_PASS_DX], row[P_PASS_DY] = actor.pass_offset_m
     return row
 
 
@@ -355,10 +356,10 @@ def _pick_up(
     fs[i, F_V] = fs[i, F_DV] = fs[i, F_DPHI] = 0.0
     n_points = pass_sets.shape[1]
     if prm[i, P_PASS_SD] > 0.0:
-        # a human releases around a preferred point of its own (one cluster per passer)
-        k = min(int(prm[i, P_PASS_PREF] * n_points), n_points - 1)
-        fs[i, F_PASSX] = pass_sets[c, k, 0] + rng.normal(0.0, prm[i, P_PASS_SD])
-        fs[i, F_PASSY] = pass_sets[c, k, 1] + rng.normal(0.0, prm[i, P_PASS_SD])
+        # a human releases around a preferred point of its own near the set's centre
+        cx, cy = pass_sets[c, :, 0].mean(), pass_sets[c, :, 1].mean()
+        fs[i, F_PASSX] = cx + prm[i, P_PASS_DX] + rng.normal(0.0, prm[i, P_PASS_SD])
+        fs[i, F_PASSY] = cy + prm[i, P_PASS_DY] + rng.normal(0.0, prm[i, P_PASS_SD])
     else:
         k = rng.integers(0, n_points)
         fs[i, F_PASSX], fs[i, F_PASSY] = pass_sets[c, k, 0], pass_sets[c, k, 1]

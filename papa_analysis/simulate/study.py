@@ -39,7 +39,7 @@ PREFIXES: dict[str, str] = {"HHI": "hhi", "HAI-deception": "dec", "HAI-informed"
 
 
 def _default_shifts() -> dict[str, float]:
-    return {"HHI": 0.0, "HAI-deception": 0.0, "HAI-informed": -0.05}
+    return {"HHI": 0.0, "HAI-deception": 0.0, "HAI-informed": -0.10}
 
 
 @dataclass(frozen=True)
@@ -58,13 +58,13 @@ class StudyConfig:
         Distributions of the simulated humans.
     sigma_s_shift : dict
         Per condition, the shift of the humans' ``sigma_s`` (equation 4). Negative = the human
-        passes more. Default: ``-0.05`` in HAI-informed (the paper, section 4.2.1: informed
+        passes more. Default: ``-0.10`` in HAI-informed (the paper, section 4.2.1: informed
         participants passed 33.0 % against 24.4 % in HHI), 0 otherwise.
 
     Examples
     --------
     >>> StudyConfig().sigma_s_shift["HAI-informed"]
-    -0.05
+    -0.1
     """
 
     protocol: Protocol = field(default_factory=Protocol)

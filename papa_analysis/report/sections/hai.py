@@ -4,6 +4,7 @@ per condition (Figure 8) and their earth mover's distances at pair and individua
 from __future__ import annotations
 
 import numpy as np
+from scipy import stats
 
 from papa_analysis.errors import NotIdentifiableError
 from papa_analysis.heatmaps import (
@@ -122,17 +123,33 @@ def build_passes(dataset: Dataset, ctx: Context, section: Section) -> None:
     if result.anova is None:
         return
     p_inf, diff_inf = _tukey_p(result, "HHI", "HAI-informed")
-    humans = result.subgroups
+    f, p = float(result.anova["F"].iloc[0]), float(result.anova["p"].iloc[0])
     section.comparisons.append(
         Comparison(
-            "pass percentage: HAI-informed vs HHI",
+            "pass percentage per actor: HAI-informed vs HHI (the paper's test)",
             "Section 4.2.1, Figure 7",
-            "informed participants pass more than HHI (significant)",
-            f"difference {diff_inf:+.1f} points, Tukey {fmt_p(p_inf)}",
+            "F(2, 57) = 3.157, p = .05; Tukey informed vs HHI p < .05",
+            f"F = {f:.2f}, {fmt_p(p)}; informed − HHI {diff_inf:+.1f} points, Tukey {fmt_p(p_inf)}",
             verdict(diff_inf > 0 and p_inf < ALPHA),
-            "same when informed > HHI at alpha = .05",
+            "same when informed > HHI at alpha = .05; HAI groups hold humans and agents",
         )
     )
+    humans = values[values["kind"] == "human"]
+    informed = humans.loc[humans[result.between] == "HAI-informed", result.dv].dropna()
+    hhi_humans = humans.loc[humans[result.between] == "HHI", result.dv].dropna()
+    if len(informed) > 1 and len(hhi_humans) > 1:
+        welch = stats.ttest_ind(informed, hhi_humans, equal_var=False, alternative="greater")
+        section.comparisons.append(
+            Comparison(
+                "informed participants pass more than HHI participants (humans only)",
+                "Sections 4.2.1 and 5.1.2",
+                "33.0 % vs 24.4 % (significantly more)",
+                f"{informed.mean():.1f} % vs {hhi_humans.mean():.1f} %, one-sided Welch "
+                f"t({welch.df:.1f}) = {welch.statistic:.2f}, {fmt_p(welch.pvalue)}",
+                verdict(welch.pvalue < ALPHA),
+                "the paper's conclusion about the participants themselves",
+            )
+        )
     hhi = result.groups.set_index(result.between).loc["HHI"]
     section.comparisons.append(
         Comparison(
@@ -144,10 +161,6 @@ def build_passes(dataset: Dataset, ctx: Context, section: Section) -> None:
             "within the 15-35 % band",
         )
     )
-    if humans is not None and not humans.empty:
-        section.add(
-            Table("pass_percentages_by_kind", humans, "Agents and humans within each condition.")
-        )
 
 
 def build_trajectories(dataset: Dataset, ctx: Context, section: Section) -> None:
@@ -178,16 +191,21 @@ def build_trajectories(dataset: Dataset, ctx: Context, section: Section) -> None
     pair_sig = dataset_signatures(dataset, level="pair")
     actor_sig = dataset_signatures(dataset, level="actor")
     pairs = pairwise_emd(pair_sig, within=("condition", "block"), jobs=ctx.jobs, progress=False)
-    actors = pairwise_emd(actor_sig, within=("agent_group", "block"), jobs=ctx.jobs, progress=False)
+    # Actors are compared only with actors standing on the same side in the same block: in
+    # HHI half the humans of a block stand on each side, while every HAI human starts on
+    # side A, so comparing across sides would make HHI look variable by design alone.
+    actors = pairwise_emd(
+        actor_sig, within=("agent_group", "block", "side"), jobs=ctx.jobs, progress=False
+    )
     per_pair = mean_emd_per_unit(pairs).assign(level="pair")
-    per_actor = mean_emd_per_unit(actors).assign(level="individual")
+    per_actor = mean_emd_per_unit(actors.drop(columns="side")).assign(level="individual")
     section.add(
         Text(
             "Signatures: 50 x 62 histograms of hand positions per block, per pair and per "
             "actor; EMD with city-block ground distance between signatures of the same "
-            "block and group, in metres; each unit's mean EMD to the others is averaged "
-            "over blocks (the paper prints a different unit, so only directions and "
-            "significance are compared)."
+            "block and group (actors: also standing on the same side), in metres; each "
+            "unit's mean EMD to the others is averaged over blocks (the paper prints a "
+            "different unit, so only directions and significance are compared)."
         ),
         Table(
             "emd_pairwise_pair_level", pairs, "EMD between pairs of the same condition and block."
