@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from papa_analysis.differentiate import central_difference, segment_moving_average
 from papa_analysis.errors import InputError
 from papa_analysis.events._tracks import key_tuples, require_columns, trial_keys
 
@@ -47,26 +48,34 @@ MOVEMENT_COLUMNS = (
 
 
 def planar_speed(
-    time: np.ndarray, x: np.ndarray, y: np.ndarray, *, smooth_s: float = SMOOTH_S
+    time: np.ndarray,
+    x: np.ndarray,
+    y: np.ndarray,
+    *,
+    smooth_s: float = SMOOTH_S,
+    starts: np.ndarray | None = None,
 ) -> np.ndarray:
     """Speed in the table plane at each sample (m/s), from the recorded (uneven) times.
 
     Velocity is the second-order finite difference against the actual sample times
-    (:func:`numpy.gradient`), smoothed by a centred moving average over ``smooth_s``
-    seconds (a whole, odd number of samples at the median step); the speed is its norm.
-    Samples at a drop-out, and their neighbours, are NaN.
+    (:func:`papa_analysis.differentiate.central_difference`), smoothed by a centred moving
+    average over ``smooth_s`` seconds (a whole, odd number of samples at the median step);
+    the speed is its norm. Samples at a drop-out, and their neighbours, are NaN.
 
     Parameters
     ----------
     time, x, y : numpy.ndarray
-        Sample times (s, strictly increasing) and positions (m).
+        Sample times (s, strictly increasing within each segment) and positions (m).
     smooth_s : float
         Width of the moving average; 0 disables smoothing.
+    starts : numpy.ndarray of int, optional
+        First index of each independent segment (e.g. each trial): nothing is differenced
+        or averaged across a segment boundary. Default: one segment.
 
     Returns
     -------
     numpy.ndarray
-        Speed per sample.
+        Speed per sample (NaN in segments of fewer than three samples).
 
     Examples
     --------
@@ -75,17 +84,30 @@ def planar_speed(
     [0.5, 0.5, 0.5, 0.5, 0.5]
     """
     n = time.size
-    if n < 2:
-        return np.full(n, np.nan)
-    velocity = np.column_stack([np.gradient(x, time), np.gradient(y, time)])
-    if smooth_s > 0 and n > 2:
-        step = float(np.median(np.diff(time)))
-        width = max(1, round(smooth_s / step)) | 1
+    starts = np.array([0]) if starts is None else np.asarray(starts, dtype=np.int64)
+    lengths = np.diff(np.append(starts, n))
+    short = lengths < 3
+    keep = ~np.repeat(short, lengths)
+    speed = np.full(n, np.nan)
+    if not keep.any():
+        return speed
+    # differentiate only the segments long enough for the three-point stencil
+    kept_starts = np.cumsum(np.r_[0, lengths[~short][:-1]])
+    t = time[keep]
+    f = np.column_stack([x[keep], y[keep]])
+    velocity = central_difference(t, f, kept_starts, lengths[~short])
+    if smooth_s > 0:
+        gaps = np.diff(t)
+        within = np.ones(gaps.size, dtype=bool)
+        within[kept_starts[1:] - 1] = False
+        step = float(np.median(gaps[within])) if within.any() else 0.0
+        width = max(1, round(smooth_s / step)) | 1 if step > 0 else 1
         if width > 1:
             # average the velocity, not the speed: noise then cancels instead of adding up
-            smoothed = pd.DataFrame(velocity).rolling(width, center=True, min_periods=1).mean()
-            velocity = np.where(np.isnan(velocity), np.nan, smoothed.to_numpy())
-    return np.hypot(velocity[:, 0], velocity[:, 1])
+            smoothed = segment_moving_average(velocity, kept_starts, lengths[~short], width)
+            velocity = np.where(np.isnan(velocity), np.nan, smoothed)
+    speed[keep] = np.hypot(velocity[:, 0], velocity[:, 1])
+    return speed
 
 
 def speed_stretch(speed: np.ndarray, peak: int, threshold: float) -> tuple[int, int]:

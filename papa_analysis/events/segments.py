@@ -10,7 +10,6 @@ reason, never dropped silently.
 
 from __future__ import annotations
 
-import itertools
 from dataclasses import dataclass
 from typing import Any
 
@@ -104,10 +103,14 @@ class _HandTrack:
         with np.errstate(invalid="ignore"):
             self.at_rest = np.hypot(self.x - rest[0], self.y - rest[1]) <= radius
         # speed per trial: frames between trials are not logged, so never difference across
-        self.speed = np.full(self.time.size, np.nan)
-        cuts = np.flatnonzero(np.r_[True, self.trial[1:] != self.trial[:-1], True])
-        for lo, hi in itertools.pairwise(cuts):
-            self.speed[lo:hi] = planar_speed(self.time[lo:hi], self.x[lo:hi], self.y[lo:hi])
+        starts = np.flatnonzero(np.r_[True, self.trial[1:] != self.trial[:-1]])
+        self.speed = planar_speed(self.time, self.x, self.y, starts=starts)
+        valid = np.isfinite(self.x) & np.isfinite(self.y)
+        self._valid_time, self._valid_x, self._valid_y = (
+            self.time[valid],
+            self.x[valid],
+            self.y[valid],
+        )
         # trials share the block's clock unless the logger restarts it every trial
         self.block_clock = bool(np.all(np.diff(self.time) > 0))
 
@@ -175,6 +178,13 @@ class _HandTrack:
 
     def position(self, trial: int, t: float) -> tuple[float, float]:
         """Hand (x, y) at time ``t``, interpolated between valid samples."""
+        if self.block_clock:
+            if self._valid_time.size == 0:
+                return float("nan"), float("nan")
+            return (
+                float(np.interp(t, self._valid_time, self._valid_x)),
+                float(np.interp(t, self._valid_time, self._valid_y)),
+            )
         sl = self._slice(trial)
         ok = np.isfinite(self.x[sl]) & np.isfinite(self.y[sl])
         if not ok.any():

@@ -21,14 +21,10 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
+from papa_analysis.differentiate import central_difference
 from papa_analysis.errors import InputError
 from papa_analysis.geometry import SIDES
-from papa_analysis.kinematics.speed import (
-    Smooth,
-    central_difference,
-    check_smooth,
-    smooth_positions,
-)
+from papa_analysis.kinematics.speed import Smooth, check_smooth, smooth_positions
 
 #: Segments needed columns (the others of the segments table are carried along).
 SEGMENT_KEYS: tuple[str, ...] = ("session_id", "block", "side", "t_start", "t_end")

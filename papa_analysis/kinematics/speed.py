@@ -28,6 +28,7 @@ import numpy as np
 import numpy.typing as npt
 from scipy.signal import savgol_filter
 
+from papa_analysis.differentiate import central_difference
 from papa_analysis.errors import InputError
 
 #: Smoothing specification: ``None`` or ``("savgol", window_s, polyorder)``.
@@ -94,62 +95,6 @@ def speed(t: npt.ArrayLike, xyz: npt.ArrayLike, *, smooth: Smooth = None) -> np.
         fv = smooth_positions(tv, fv, smooth)
     velocity = central_difference(tv, fv, np.array([0]), np.array([len(tv)]))
     return np.sqrt((velocity**2).sum(axis=1))
-
-
-def central_difference(
-    t: np.ndarray, f: np.ndarray, starts: np.ndarray, lengths: np.ndarray
-) -> np.ndarray:
-    """Derivative of several concatenated segments at once (formula in the module notes).
-
-    Parameters
-    ----------
-    t : numpy.ndarray, shape (N,)
-        Times of all segments, back to back; strictly increasing within each segment.
-    f : numpy.ndarray, shape (N, d)
-        Values at those times.
-    starts, lengths : numpy.ndarray of int
-        First index and number of samples (>= 3) of each segment; together they tile
-        ``0 .. N-1``.
-
-    Returns
-    -------
-    numpy.ndarray, shape (N, d)
-        ``df/dt`` at every sample, never mixing samples of different segments.
-
-    Examples
-    --------
-    >>> t = np.array([0.0, 1.0, 3.0, 0.0, 0.5, 1.0])
-    >>> central_difference(t, t[:, None] ** 2, np.array([0, 3]), np.array([3, 3]))[:, 0]
-    array([0., 2., 6., 0., 1., 2.])
-    """
-    first = starts
-    last = starts + lengths - 1
-    out = np.empty_like(f)
-    # the central formula on the whole array; at segment ends it straddles two segments (even
-    # a zero step where segments share a sample), and those rows are overwritten below
-    with np.errstate(divide="ignore", invalid="ignore"):
-        h1 = (t[1:-1] - t[:-2])[:, None]
-        h2 = (t[2:] - t[1:-1])[:, None]
-        out[1:-1] = (
-            -h2 / (h1 * (h1 + h2)) * f[:-2]
-            + (h2 - h1) / (h1 * h2) * f[1:-1]
-            + h1 / (h2 * (h1 + h2)) * f[2:]
-        )
-    h1 = (t[first + 1] - t[first])[:, None]
-    h2 = (t[first + 2] - t[first + 1])[:, None]
-    out[first] = (
-        -(2 * h1 + h2) / (h1 * (h1 + h2)) * f[first]
-        + (h1 + h2) / (h1 * h2) * f[first + 1]
-        - h1 / (h2 * (h1 + h2)) * f[first + 2]
-    )
-    h1 = (t[last - 1] - t[last - 2])[:, None]
-    h2 = (t[last] - t[last - 1])[:, None]
-    out[last] = (
-        h2 / (h1 * (h1 + h2)) * f[last - 2]
-        - (h1 + h2) / (h1 * h2) * f[last - 1]
-        + (2 * h2 + h1) / (h2 * (h1 + h2)) * f[last]
-    )
-    return out
 
 
 def check_smooth(smooth: Smooth) -> None:

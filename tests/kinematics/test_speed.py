@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from papa_analysis.differentiate import central_difference
 from papa_analysis.errors import InputError
 from papa_analysis.kinematics import speed
-from papa_analysis.kinematics.speed import central_difference
 
 from .synthetic import PEAK_FACTOR, min_jerk_position, min_jerk_speed, uneven_times
 
