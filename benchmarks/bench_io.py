@@ -22,33 +22,57 @@ def synthetic_dataset(n_sessions: int, trials: int = 150, samples: int = 280) ->
     rng = np.random.default_rng(0)
     ids = [f"S{i:03d}" for i in range(n_sessions)]
     people = [f"P{i:03d}" for i in range(2 * n_sessions)]
-    participants = pd.DataFrame({"participant_id": people, "kind": "human",
-                                 "height_m": rng.uniform(1.5, 1.9, len(people)),
-                                 "arm_length_m": rng.uniform(0.6, 0.8, len(people))})
+    participants = pd.DataFrame(
+        {
+            "participant_id": people,
+            "kind": "human",
+            "height_m": rng.uniform(1.5, 1.9, len(people)),
+            "arm_length_m": rng.uniform(0.6, 0.8, len(people)),
+        }
+    )
     sessions = pd.DataFrame({"session_id": ids, "condition": "HHI"})
-    blocks = pd.DataFrame([{"session_id": s, "block": b, "phase": "experimental",
-                            "actor_A": people[2 * i + b - 1], "actor_B": people[2 * i + 2 - b]}
-                           for i, s in enumerate(ids) for b in (1, 2)])
-    key = pd.MultiIndex.from_product([ids, [1, 2], range(1, trials + 1)],
-                                     names=["session_id", "block", "trial"]).to_frame(index=False)
-    trials_df = key.assign(color=rng.choice(list("MYGBR"), len(key)),
-                           appear_time=(key["trial"] - 1) * 4.0 + 0.5,
-                           disc_x=0.1, disc_y=rng.uniform(0.3, 0.59, len(key)))
+    blocks = pd.DataFrame(
+        [
+            {
+                "session_id": s,
+                "block": b,
+                "phase": "experimental",
+                "actor_A": people[2 * i + b - 1],
+                "actor_B": people[2 * i + 2 - b],
+            }
+            for i, s in enumerate(ids)
+            for b in (1, 2)
+        ]
+    )
+    key = pd.MultiIndex.from_product(
+        [ids, [1, 2], range(1, trials + 1)], names=["session_id", "block", "trial"]
+    ).to_frame(index=False)
+    trials_df = key.assign(
+        color=rng.choice(list("MYGBR"), len(key)),
+        appear_time=(key["trial"] - 1) * 4.0 + 0.5,
+        disc_x=0.1,
+        disc_y=rng.uniform(0.3, 0.59, len(key)),
+    )
     points = ["hand_A", "hand_B", "disc"]
     n = len(key) * len(points) * samples
     rep = np.repeat(np.arange(len(key)), len(points) * samples)
     t0 = trials_df["appear_time"].to_numpy()[rep]
-    frames = pd.DataFrame({
-        "session_id": pd.Categorical(key["session_id"].to_numpy()[rep]),
-        "block": key["block"].to_numpy()[rep],
-        "trial": key["trial"].to_numpy()[rep],
-        "time": t0 + np.tile(np.arange(samples) / 70.0, len(key) * len(points)),
-        "point": pd.Categorical(np.tile(np.repeat(points, samples), len(key))),
-        "x": rng.uniform(0, 1.65, n), "y": rng.uniform(0, 0.89, n), "z": 0.0,
-        "holder": pd.Categorical([None] * n, categories=["A", "B"]),
-    })
-    return Dataset(participants, sessions, blocks, trials_df, frames,
-                   meta=DatasetMeta(name="bench"))
+    frames = pd.DataFrame(
+        {
+            "session_id": pd.Categorical(key["session_id"].to_numpy()[rep]),
+            "block": key["block"].to_numpy()[rep],
+            "trial": key["trial"].to_numpy()[rep],
+            "time": t0 + np.tile(np.arange(samples) / 70.0, len(key) * len(points)),
+            "point": pd.Categorical(np.tile(np.repeat(points, samples), len(key))),
+            "x": rng.uniform(0, 1.65, n),
+            "y": rng.uniform(0, 0.89, n),
+            "z": 0.0,
+            "holder": pd.Categorical([None] * n, categories=["A", "B"]),
+        }
+    )
+    return Dataset(
+        participants, sessions, blocks, trials_df, frames, meta=DatasetMeta(name="bench")
+    )
 
 
 def main() -> None:
