@@ -34,8 +34,11 @@ SOURCES: dict[str, str] = {
     "waist_to_height": "Winter (2009): hip (greater trochanter) height 0.530 H",
     "waist_cv": "assumption: individual proportions vary by about 2 %",
     "age_years": "paper, sections 2.1.1 and 4.1.1: aged 18 to 28",
-    "gain_cv": "assumption: between-person spread of the movement gains",
-    "v_max_cv": "assumption: between-person spread of V_max (paper's peak-speed IQR 0.92-1.37)",
+    "gain_cv": (
+        "calibrated: between-person spread of the movement gains; 10 % made the faster partner "
+        "take most discs (HHI pick-up share differences near 21 %, paper 10.9 %)"
+    ),
+    "v_max_cv": "calibrated with gain_cv: between-person spread of V_max",
     "sigma_s_offset": (
         "calibrated: humans' reaches are on average a little shorter than PAPA's and the pass "
         "rate is convex in sigma_s; +0.07 brings the HHI mean near the paper's 24.4 %"
@@ -338,8 +341,8 @@ class HumanPopulation:
     waist_to_height: float = 0.530
     waist_cv: float = 0.02
     age_years: tuple[int, int] = (18, 28)
-    v_max_cv: float = 0.10
-    gain_cv: float = 0.10
+    v_max_cv: float = 0.05
+    gain_cv: float = 0.05
     sigma_s_offset: float = 0.07
     sigma_s_sd: float = 0.04
     delta_s_cv: float = 0.20
