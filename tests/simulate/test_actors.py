@@ -35,7 +35,7 @@ def test_humans_vary_around_papa_as_documented():
     assert all(18 <= p.age <= 28 for p in people)
     vmax = np.array([p.movement.v_max_mps for p in people])
     assert vmax.mean() == pytest.approx(papa.movement.v_max_mps, rel=0.02)
-    assert vmax.std() / vmax.mean() == pytest.approx(0.10, abs=0.02)
+    assert vmax.std() / vmax.mean() == pytest.approx(HumanPopulation().v_max_cv, abs=0.01)
     sigma = np.array([p.decision.sigma_s for p in people])
     assert sigma.mean() == pytest.approx(papa.decision.sigma_s + 0.06, abs=0.01)
     assert all(p.kind == "human" and p.noise.drive_noise_sd > 0 for p in people)
