@@ -49,7 +49,7 @@ def spawn_seeds(seed: int | np.random.SeedSequence | None, n: int) -> list[np.ra
     Examples
     --------
     >>> a, b = spawn_seeds(1, 2)
-    >>> np.random.default_rng(a).integers(10**6) != np.random.default_rng(b).integers(10**6)
+    >>> bool(np.random.default_rng(a).integers(10**6) != np.random.default_rng(b).integers(10**6))
     True
     """
     if n < 0:
