@@ -182,8 +182,21 @@ def grow(ctx: SplitContext, rows: np.ndarray, w: np.ndarray) -> Node:
     if split is None:
         return Node(weights[None, :], rows, w, empty=abs(w.sum()) < SMALL)
     node = Node(split.dist, rows, w, split.feature, split.threshold)
+    if _one_branch(node, ctx.X, rows):
+        # The cut, moved to a training value of the whole set (as J48 moves it), can fall
+        # below every value at this node when values closer than J48's 1e-6 tolerance
+        # differ (e.g. 0.295 and 0.29500000000000004): every row then goes one way and J48
+        # itself would recurse without end. Such a node is a leaf.
+        return Node(weights[None, :], rows, w, empty=abs(w.sum()) < SMALL)
     node.children = [grow(ctx, r, pw) for r, pw in split_rows(node, node.dist, ctx.X, rows, w)]
     return node
+
+
+def _one_branch(node: Node, X: np.ndarray, rows: np.ndarray) -> bool:
+    """Whether the node's test sends every known value of its rows down the same branch."""
+    branch = branch_of(node, X[rows, node.feature])
+    known = branch[branch >= 0]
+    return known.size > 0 and bool(np.all(known == known[0]))
 
 
 def _class_probability(dist: np.ndarray, branch: int) -> np.ndarray:

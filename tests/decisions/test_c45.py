@@ -255,3 +255,14 @@ def test_prediction_input_must_match_training_layout():
     nominal = C45Classifier().fit(pd.DataFrame({"c": ["a", "b"] * 4}), ["x", "y"] * 4)
     with pytest.raises(InputError, match=r"categorical attributes \['c'\]; pass a DataFrame"):
         nominal.predict(np.zeros((1, 1)))
+
+
+def test_values_closer_than_wekas_tolerance_do_not_recurse_forever():
+    # 0.295 and 0.29500000000000004 are one value to J48 (1e-6 tolerance), but the cut,
+    # moved to a training value of the whole set, then falls below this node's values;
+    # the node must become a leaf instead of splitting into itself.
+    x = np.r_[[0.295] * 200, [0.29500000000000004] * 200, [0.9] * 200]
+    y = np.random.default_rng(0).choice(["a", "b"], x.size)
+    tree = C45Classifier(min_num_obj=50).fit(pd.DataFrame({"d": x}), y)
+    assert tree.tree_size_ >= 1
+    assert tree.predict(pd.DataFrame({"d": [0.295, 0.9]})).shape == (2,)

@@ -1,0 +1,115 @@
+"""``papa fit DATA --decision pickup|pass``: estimate the decision model's parameters."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import warnings
+from pathlib import Path
+
+from papa_analysis.cli._common import add_command
+from papa_analysis.errors import InputError
+from papa_analysis.fit import FitWarning, fit_pass, fit_pickup
+from papa_analysis.io import load_dataset
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``fit`` subcommand."""
+    parser = add_command(
+        subparsers,
+        "fit",
+        "Fit sigma and delta of the pick-up drive (equation 6) or sigma_s and delta_s of the "
+        "pass drive (equation 4) to a dataset's decisions; write estimates, intervals, "
+        "log-likelihood and accuracy as CSV.",
+        "papa fit tests/data/example-dataset --decision pickup --by pooled --out fit.csv",
+    )
+    parser.add_argument("data", help="dataset folder (holding datapackage.json)")
+    parser.add_argument(
+        "--decision", choices=["pickup", "pass"], required=True, help="which decision"
+    )
+    parser.add_argument(
+        "--by",
+        choices=["pooled", "pair", "participant"],
+        default="pooled",
+        help="one fit for all data, per pair (session) or per participant (default pooled)",
+    )
+    parser.add_argument(
+        "--delta",
+        choices=["height", "exponent", "per-actor"],
+        default=None,
+        help="pick-up only: delta = height/h_ref (default), (height/h_ref)^gamma, or one per actor",
+    )
+    parser.add_argument(
+        "--bootstrap",
+        type=int,
+        default=0,
+        metavar="N",
+        help="bootstrap replicates for percentile intervals (default 0: Wald intervals)",
+    )
+    parser.add_argument(
+        "--resample",
+        choices=["block", "session"],
+        default="block",
+        help="bootstrap unit (default block)",
+    )
+    parser.add_argument(
+        "--condition",
+        action="append",
+        default=None,
+        metavar="NAME",
+        help="fit only this condition (repeatable; default all)",
+    )
+    parser.add_argument("--cv-folds", type=int, default=5, help="held-out-block CV folds (0: none)")
+    parser.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    parser.add_argument("--jobs", type=int, default=1, help="worker processes for the bootstrap")
+    parser.add_argument(
+        "--predictions",
+        type=Path,
+        default=None,
+        metavar="FILE.csv",
+        help="also write the per-trial predictions here",
+    )
+    parser.add_argument(
+        "--out", type=Path, required=True, metavar="FILE.csv", help="where to write the estimates"
+    )
+    parser.add_argument("--no-progress", action="store_true", help="hide the progress bars")
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Load the dataset, fit, write the CSV file(s) and print a short summary."""
+    if args.decision == "pass" and args.delta is not None:
+        raise InputError(
+            "--delta applies to the pick-up decision only (the pass drive has delta_s)"
+        )
+    for path in (args.out, args.predictions):
+        if path is not None and not path.parent.exists():
+            raise InputError(f"--out: the folder {path.parent} does not exist")
+    dataset = load_dataset(args.data)
+    options = dict(
+        by=args.by,
+        bootstrap=args.bootstrap,
+        resample=args.resample,
+        cv_folds=args.cv_folds,
+        conditions=args.condition,
+        random_state=args.seed,
+        jobs=args.jobs,
+        progress=not args.no_progress,
+    )
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", FitWarning)
+        if args.decision == "pickup":
+            result = fit_pickup(dataset, delta=args.delta or "height", **options)
+        else:
+            result = fit_pass(dataset, **options)
+    result.table().to_csv(args.out, index=False)
+    if args.predictions is not None:
+        result.predictions.to_csv(args.predictions, index=False)
+    for message in result.warnings:
+        print(f"papa fit: warning: {message}", file=sys.stderr)
+    shown = result.estimates[["group", "parameter", "estimate", "ci_low", "ci_high"]]
+    print(shown.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
+    summary = result.summary[["group", "log_likelihood", "accuracy", "cv_accuracy"]]
+    print(summary.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
+    print(f"wrote {args.out}")
+    return 0

@@ -1,0 +1,437 @@
+"""Decision datasets: one row per pick-up decision and one per pass decision.
+
+The study analysed two decisions (paper, section 2.2.1): who picks up a disc that has just
+appeared, and whether the actor who picked it up passes it or carries it to the target. Each
+row holds every candidate attribute the study considered, measured at the moment the disc
+appeared: each actor's hand distance to the pick-up location (and to the disc's target), the
+disc and target locations, each actor's height, waist height and right-arm length (the reach
+``R`` of equations 4 and 6), the resting-hand locations and their distances to the target,
+and, for the pass decision, the previous pass decisions.
+
+Columns ending in ``_A``/``_B`` describe the actor standing on that side in the trial's
+block. The resting-hand location of a side is the geometry's (0.15 m from the actor's edge in
+front of the right shoulder, paper section 2.2.1), the same on every trial. Hand positions at
+disc appearance come from the frames: for each hand, the valid sample nearest to the
+trial's ``appear_time`` within ``max_lag_s``; otherwise the hand's attributes are missing.
+When the trials carry no logged pick-up events, they are derived from the frames with
+:func:`papa_analysis.events.with_derived_events`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any, Literal
+
+import numpy as np
+import pandas as pd
+
+from papa_analysis.errors import InputError
+from papa_analysis.events import with_derived_events
+from papa_analysis.geometry import SIDES, TARGET_COLORS
+
+Decision = Literal["pickup", "pass"]
+
+#: Key columns of both decision tables (identify the trial and who stood where).
+KEY_COLUMNS: dict[str, str] = {
+    "session_id": "session identifier",
+    "block": "block number within the session",
+    "trial": "trial number within the block",
+    "condition": "the session's condition (HHI, HAI-deception, HAI-informed)",
+    "actor_A": "participant_id of the actor on side A in this block",
+    "actor_B": "participant_id of the actor on side B in this block",
+    "kind_A": "kind (human or agent) of the actor on side A",
+    "kind_B": "kind (human or agent) of the actor on side B",
+    "color": "disc colour, which names its target (M, Y, G, B, R)",
+}
+
+_PER_SIDE: dict[str, str] = {
+    "hand_disc_distance": (
+        "distance of the actor's right hand to the disc (the pick-up location) when the disc "
+        "appeared, m"
+    ),
+    "hand_target_distance": (
+        "distance of the actor's right hand to the disc's target when the disc appeared, m"
+    ),
+    "hand_x": "x of the actor's right hand when the disc appeared, m",
+    "hand_y": "y of the actor's right hand when the disc appeared, m",
+    "height": "the actor's standing height, m",
+    "waist_height": "the actor's waist height, m (missing when the participants table lacks it)",
+    "arm_length": "the actor's right-arm length, the reach R of equations (4) and (6), m",
+    "rest_x": "x of the side's resting-hand location (geometry), m",
+    "rest_y": "y of the side's resting-hand location (geometry), m",
+    "rest_target_distance": (
+        "distance from the side's resting-hand location to the disc's target, m"
+    ),
+}
+
+#: Candidate attributes of the pick-up decision (paper, section 2.2.1), with their meaning.
+PICKUP_ATTRIBUTES: dict[str, str] = {
+    **{
+        f"{name}_{side}": f"{text} (side {side})"
+        for name, text in _PER_SIDE.items()
+        for side in SIDES
+    },
+    "disc_x": "disc appearance position along the table, m",
+    "disc_y": "disc appearance position across the table, m",
+    "target_x": "x of the disc's target, m",
+    "target_y": "y of the disc's target, m",
+}
+
+#: Candidate attributes of the pass decision: the pick-up attributes plus these.
+PASS_ATTRIBUTES: dict[str, str] = {
+    **PICKUP_ATTRIBUTES,
+    "holder_side": "side (A or B) of the actor who picked the disc up and makes the pass decision",
+    "holder_rest_target_distance": (
+        "distance from the holder's resting-hand location to the target, m"
+    ),
+    "previous_pass": (
+        "the previous pass decision in the block ('yes'/'no'; missing on the block's first "
+        "picked-up trial)"
+    ),
+    "holder_previous_pass": (
+        "the holder's own previous pass decision in the block ('yes'/'no'; missing before "
+        "the holder's first)"
+    ),
+}
+
+#: Label and bookkeeping columns of the pick-up table.
+PICKUP_LABELS: dict[str, str] = {
+    "pickup_side": "label: side of the actor who first picked the disc up (missing: nobody did)",
+    "picker_id": "participant_id of that actor (missing: nobody picked up)",
+    "hands_known": "whether both hands' positions at disc appearance were found in the frames",
+}
+
+#: Label and bookkeeping columns of the pass table.
+PASS_LABELS: dict[str, str] = {
+    "holder_id": "participant_id of the holder",
+    "passed": "label: whether the holder released the disc and the coactor picked it up",
+}
+
+
+def candidate_attributes(decision: Decision) -> list[str]:
+    """The candidate attribute columns of a decision table, in table order.
+
+    Parameters
+    ----------
+    decision : {"pickup", "pass"}
+        Which decision.
+
+    Returns
+    -------
+    list of str
+        Column names (see :data:`PICKUP_ATTRIBUTES` and :data:`PASS_ATTRIBUTES`).
+
+    Raises
+    ------
+    InputError
+        For another ``decision``.
+
+    Examples
+    --------
+    >>> candidate_attributes("pickup")[:2]
+    ['hand_disc_distance_A', 'hand_disc_distance_B']
+    """
+    return list(_attributes(decision))
+
+
+def _attributes(decision: str) -> dict[str, str]:
+    if decision == "pickup":
+        return PICKUP_ATTRIBUTES
+    if decision == "pass":
+        return PASS_ATTRIBUTES
+    raise InputError(f"decision: expected 'pickup' or 'pass', got {decision!r}")
+
+
+def pickup_decisions(
+    dataset: Any,
+    *,
+    conditions: Sequence[str] | None = None,
+    phases: Sequence[str] | None = ("experimental",),
+    max_lag_s: float = 0.1,
+) -> pd.DataFrame:
+    """One row per trial: who picked the disc up, and every candidate attribute.
+
+    Parameters
+    ----------
+    dataset : papa_analysis.io.Dataset
+        The study (frames are needed for the hand positions).
+    conditions : sequence of str, optional
+        Keep only sessions of these conditions (default: all).
+    phases : sequence of str, optional
+        Keep only blocks of these phases (default: the experimental blocks; None: all).
+    max_lag_s : float
+        Largest distance in time between ``appear_time`` and the hand sample used (s).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Sorted by session, block and trial. Key columns (:data:`KEY_COLUMNS`):
+        ``session_id, block, trial, condition, actor_A, actor_B, kind_A, kind_B, color``;
+        labels (:data:`PICKUP_LABELS`): ``pickup_side`` (A/B, missing when nobody picked
+        up), ``picker_id``, ``hands_known``; then the attributes of
+        :data:`PICKUP_ATTRIBUTES`: for each side ``hand_disc_distance_*``,
+        ``hand_target_distance_*``, ``hand_x_*``, ``hand_y_*``, ``height_*``,
+        ``waist_height_*``, ``arm_length_*``, ``rest_x_*``, ``rest_y_*``,
+        ``rest_target_distance_*`` (m), and ``disc_x, disc_y, target_x, target_y`` (m).
+
+    Raises
+    ------
+    InputError
+        If ``max_lag_s`` is not positive, a table lacks a needed column, or the filters
+        leave no trial.
+
+    Examples
+    --------
+    >>> from papa_analysis.io import load_dataset
+    >>> table = pickup_decisions(load_dataset("tests/data/example-dataset"))
+    >>> table[["trial", "pickup_side"]].head(2).to_dict("list")
+    {'trial': [1, 2], 'pickup_side': ['A', 'B']}
+    """
+    table = _trial_table(dataset, conditions, phases, max_lag_s)
+    return table[list(KEY_COLUMNS) + list(PICKUP_LABELS) + list(PICKUP_ATTRIBUTES)].reset_index(
+        drop=True
+    )
+
+
+def pass_decisions(
+    dataset: Any,
+    *,
+    conditions: Sequence[str] | None = None,
+    phases: Sequence[str] | None = ("experimental",),
+    max_lag_s: float = 0.1,
+) -> pd.DataFrame:
+    """One row per picked-up trial: did the holder pass, and every candidate attribute.
+
+    Parameters
+    ----------
+    dataset : papa_analysis.io.Dataset
+        The study.
+    conditions, phases, max_lag_s
+        As :func:`pickup_decisions`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Sorted by session, block and trial. The key columns of :data:`KEY_COLUMNS`; the
+        labels of :data:`PASS_LABELS` (``holder_id``, ``passed``: bool); the attributes of
+        :data:`PASS_ATTRIBUTES`: every pick-up attribute plus ``holder_side`` (A/B),
+        ``holder_rest_target_distance`` (m), ``previous_pass`` and ``holder_previous_pass``
+        (categorical ``no``/``yes``, missing when there is no earlier decision in the block).
+
+    Raises
+    ------
+    InputError
+        As :func:`pickup_decisions`, or if no trial was picked up.
+
+    Examples
+    --------
+    >>> from papa_analysis.io import load_dataset
+    >>> table = pass_decisions(load_dataset("tests/data/example-dataset"))
+    >>> table[["trial", "holder_side", "passed"]].head(2).to_dict("list")
+    {'trial': [1, 2], 'holder_side': ['A', 'B'], 'passed': [False, False]}
+    """
+    table = _trial_table(dataset, conditions, phases, max_lag_s)
+    table = table[table["pickup_side"].notna()].copy()
+    if table.empty:
+        raise InputError("trials: no trial was picked up (pickup_side is missing on every trial)")
+    if table["passed"].isna().any():
+        bad = table.loc[table["passed"].isna(), ["session_id", "block", "trial"]].head(5)
+        raise InputError(
+            "trials: column 'passed' is missing on picked-up trial(s) "
+            f"{bad.to_dict('records')}; expected True or False"
+        )
+    holder_a = table["pickup_side"].eq("A").to_numpy()
+    table["holder_side"] = table["pickup_side"].astype(object)
+    table["holder_id"] = table["picker_id"]
+    table["holder_rest_target_distance"] = np.where(
+        holder_a, table["rest_target_distance_A"], table["rest_target_distance_B"]
+    )
+    table["passed"] = table["passed"].astype(bool)
+    answer = pd.Series(np.where(table["passed"], "yes", "no"), index=table.index)
+    block = [table["session_id"], table["block"]]
+    table["previous_pass"] = answer.groupby(block).shift(1)
+    table["holder_previous_pass"] = answer.groupby([*block, table["holder_id"]]).shift(1)
+    for col in ("previous_pass", "holder_previous_pass"):
+        table[col] = pd.Categorical(table[col], categories=["no", "yes"])
+    return table[list(KEY_COLUMNS) + list(PASS_LABELS) + list(PASS_ATTRIBUTES)].reset_index(
+        drop=True
+    )
+
+
+def decision_table(dataset: Any, decision: Decision, **options: Any) -> pd.DataFrame:
+    """:func:`pickup_decisions` or :func:`pass_decisions`, by name.
+
+    Parameters
+    ----------
+    dataset : papa_analysis.io.Dataset
+        The study.
+    decision : {"pickup", "pass"}
+        Which table.
+    **options
+        Passed on (``conditions``, ``phases``, ``max_lag_s``).
+
+    Returns
+    -------
+    pandas.DataFrame
+        The table.
+
+    Raises
+    ------
+    InputError
+        For another ``decision`` or as the builder raises.
+
+    Examples
+    --------
+    >>> from papa_analysis.io import load_dataset
+    >>> len(decision_table(load_dataset("tests/data/example-dataset"), "pickup")) > 0
+    True
+    """
+    _attributes(decision)
+    build = pickup_decisions if decision == "pickup" else pass_decisions
+    return build(dataset, **options)
+
+
+def _require(table: pd.DataFrame, columns: Sequence[str], name: str) -> None:
+    missing = [c for c in columns if c not in table.columns]
+    if missing:
+        raise InputError(f"{name}: missing column(s) {missing}")
+
+
+def _trial_table(
+    dataset: Any, conditions: Sequence[str] | None, phases: Sequence[str] | None, max_lag_s: float
+) -> pd.DataFrame:
+    if not (isinstance(max_lag_s, int | float) and math.isfinite(max_lag_s) and max_lag_s > 0):
+        raise InputError(f"max_lag_s: expected a finite number > 0 (s), got {max_lag_s!r}")
+    if isinstance(conditions, str) or isinstance(phases, str):
+        raise InputError("conditions/phases: expected a sequence of names, got a single string")
+    trials = dataset.trials
+    _require(
+        trials,
+        ["session_id", "block", "trial", "color", "appear_time", "disc_x", "disc_y"],
+        "trials",
+    )
+    if "pickup_side" not in trials.columns or trials["pickup_side"].isna().all():
+        trials = with_derived_events(dataset).trials
+    _require(trials, ["pickup_side", "passed"], "trials")
+    actors = dataset.actors()
+    if phases is not None:
+        actors = actors[actors["phase"].isin(list(phases))]
+    if conditions is not None:
+        actors = actors[actors["condition"].isin(list(conditions))]
+    wide = _actors_wide(actors)
+    table = trials.merge(wide, on=["session_id", "block"], how="inner")
+    if table.empty:
+        raise InputError(
+            f"trials: no trial left after keeping conditions {conditions} and phases {phases}"
+        )
+    table = table.sort_values(["session_id", "block", "trial"], ignore_index=True)
+    geometry = dataset.geometry
+    colors = table["color"].astype(object)
+    unknown = sorted(set(colors.dropna()) - set(TARGET_COLORS))
+    if unknown:
+        raise InputError(f"trials: column 'color' has unknown colour(s) {unknown}")
+    target = np.array([geometry.target(c) for c in colors], dtype=float).reshape(-1, 2)
+    table["target_x"], table["target_y"] = target[:, 0], target[:, 1]
+    hands = _hands_at_appearance(dataset.frames, table, max_lag_s)
+    disc_x, disc_y = table["disc_x"].to_numpy(dtype=float), table["disc_y"].to_numpy(dtype=float)
+    for side in SIDES:
+        hx, hy = hands[side]
+        rx, ry = geometry.rest(side)
+        table[f"hand_x_{side}"], table[f"hand_y_{side}"] = hx, hy
+        table[f"hand_disc_distance_{side}"] = _distance(hx - disc_x, hy - disc_y)
+        table[f"hand_target_distance_{side}"] = _distance(hx - target[:, 0], hy - target[:, 1])
+        table[f"rest_x_{side}"], table[f"rest_y_{side}"] = rx, ry
+        table[f"rest_target_distance_{side}"] = _distance(target[:, 0] - rx, target[:, 1] - ry)
+    table["hands_known"] = table[["hand_x_A", "hand_x_B"]].notna().all(axis=1)
+    side = table["pickup_side"].astype(object).where(table["pickup_side"].notna(), None)
+    table["pickup_side"] = side
+    table["picker_id"] = np.where(
+        side == "A", table["actor_A"], np.where(side == "B", table["actor_B"], None)
+    )
+    table["picker_id"] = table["picker_id"].where(side.notna(), None)
+    for col in ("condition", "actor_A", "actor_B", "kind_A", "kind_B", "color", "session_id"):
+        table[col] = table[col].astype(object)
+    return table
+
+
+def _distance(dx: np.ndarray, dy: np.ndarray) -> np.ndarray:
+    # Rounded to the nanometre: mirror-image geometry (side A's rest to a target and side
+    # B's to its mirror) must give equal distances, not ones a rounding error apart, or a
+    # tree would find a cut between them.
+    return np.round(np.hypot(dx, dy), 9)
+
+
+def _actors_wide(actors: pd.DataFrame) -> pd.DataFrame:
+    """One row per session and block with each side's actor, kind and body dimensions."""
+    cols = {
+        "participant_id": "actor",
+        "kind": "kind",
+        "height_m": "height",
+        "arm_length_m": "arm_length",
+        "waist_height_m": "waist_height",
+    }
+    _require(actors, ["participant_id", "kind", "height_m", "arm_length_m"], "participants")
+    actors = actors.copy()
+    if "waist_height_m" not in actors.columns:
+        actors["waist_height_m"] = np.nan
+    missing = actors[actors["kind"].isna()]
+    if not missing.empty:
+        raise InputError(
+            "blocks: actor(s) "
+            f"{sorted(missing['participant_id'].astype(str).unique())} are not in the "
+            "participants table"
+        )
+    parts = []
+    for side in SIDES:
+        part = actors[actors["side"] == side][["session_id", "block", "condition", *cols]]
+        part = part.rename(columns={k: f"{v}_{side}" for k, v in cols.items()})
+        parts.append(part.set_index(["session_id", "block", "condition"]))
+    wide = parts[0].join(parts[1], how="inner").reset_index()
+    for side in SIDES:
+        for name in ("height", "arm_length", "waist_height"):
+            wide[f"{name}_{side}"] = pd.to_numeric(wide[f"{name}_{side}"]).astype(float)
+    return wide
+
+
+def _positions(values: pd.Series, index: pd.Index) -> np.ndarray:
+    """Position of each value in ``index`` (-1 if absent), cheap for categorical columns."""
+    if isinstance(values.dtype, pd.CategoricalDtype):
+        lookup = np.append(index.get_indexer(values.cat.categories.astype(str)), -1)
+        return lookup[values.cat.codes.to_numpy()]
+    return index.get_indexer(values.astype(str))
+
+
+def _hands_at_appearance(
+    frames: pd.DataFrame, table: pd.DataFrame, max_lag_s: float
+) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Each side's hand ``(x, y)`` at the sample nearest to each row's ``appear_time``."""
+    _require(frames, ["session_id", "block", "point", "time", "x", "y"], "frames")
+    # One integer key per (session, block): merge_asof on strings is several times slower.
+    sessions = pd.Index(pd.unique(table["session_id"].astype(str)))
+    n_blocks = int(max(table["block"].max(), frames["block"].max() if len(frames) else 0)) + 1
+    left = pd.DataFrame(
+        {
+            "key": sessions.get_indexer(table["session_id"].astype(str)) * n_blocks
+            + table["block"].to_numpy(dtype=np.int64),
+            "time": table["appear_time"].to_numpy(dtype=float),
+            "row": np.arange(len(table)),
+        }
+    ).sort_values("time", kind="stable")
+    point = _positions(frames["point"], pd.Index([f"hand_{side}" for side in SIDES]))
+    session = _positions(frames["session_id"], sessions)
+    key = np.where(session >= 0, session * n_blocks + frames["block"].to_numpy(dtype=np.int64), -1)
+    x_all = frames["x"].to_numpy(dtype=float)
+    y_all = frames["y"].to_numpy(dtype=float)
+    time = frames["time"].to_numpy(dtype=float)
+    out: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+    for code, side in enumerate(SIDES):
+        keep = (point == code) & (key >= 0) & np.isfinite(x_all) & np.isfinite(y_all)
+        right = pd.DataFrame(
+            {"key": key[keep], "time": time[keep], "x": x_all[keep], "y": y_all[keep]}
+        ).sort_values("time", kind="stable")
+        merged = pd.merge_asof(
+            left, right, on="time", by="key", direction="nearest", tolerance=float(max_lag_s)
+        ).sort_values("row")
+        out[side] = (merged["x"].to_numpy(dtype=float), merged["y"].to_numpy(dtype=float))
+    return out

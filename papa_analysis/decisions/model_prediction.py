@@ -1,0 +1,655 @@
+"""Model-based prediction of the study's decisions from equations (3)-(6).
+
+Pick-up (paper, section 3.1): at each trial the drive of the actor on side A is equation (6),
+``alpha = sigma ((d_A / R_A) delta_A - (d_B / R_B) delta_B)``, from the hands' distances to
+the disc when it appeared, the arm lengths ``R`` and the height scalings
+``delta = height / height_ref`` (:class:`papa_analysis.model.params.DecisionParams`). The
+decision state is integrated by equation (5) for 100 Euler steps of 0.01 *from the state the
+previous trial left* (reset to 0 at the start of a block), as the agent does, and side A is
+predicted to pick up when the state ends positive. Side B's drive is the negative of A's, so
+its state is the negative of A's and one state describes the pair.
+
+Pass: the holder's drive is equation (4), ``alpha_s = (sigma_s - d_gs / R_s) delta_s``, with
+``d_gs`` the distance from the holder's resting-hand location to the target; each actor
+carries its own pass state from one of its pick-ups to the next within a block, and a
+positive state predicts a pass.
+
+The sequential integration (:func:`integrate_sequences`) is one numba-compiled loop shared
+with :mod:`papa_analysis.fit`, which also needs the derivatives of each state.
+
+References
+----------
+Lamb, M., et al. (2017). To pass or not to pass: Modeling the movement and affordance
+dynamics of a pick and place task. Frontiers in Psychology 8, 1061.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import numpy as np
+import pandas as pd
+from numba import njit
+
+from papa_analysis.decisions.datasets import pass_decisions, pickup_decisions
+from papa_analysis.errors import InputError
+from papa_analysis.model.equations import decision_rate, pass_drive, pickup_drive
+from papa_analysis.model.params import DecisionParams
+
+#: The paper's validation of equation (6) on the HHI pairs (section 3.1): mean, SD, min and
+#: max of the per-pair proportion of pick-up decisions predicted correctly.
+PAPER_PICKUP_ACCURACY: dict[str, float] = {"mean": 0.78, "sd": 0.122, "min": 0.59, "max": 0.967}
+
+_PICKUP_NEEDS = (
+    "session_id",
+    "block",
+    "trial",
+    "pickup_side",
+    "hand_disc_distance_A",
+    "hand_disc_distance_B",
+    "arm_length_A",
+    "arm_length_B",
+    "height_A",
+    "height_B",
+)
+_PASS_NEEDS = (
+    "session_id",
+    "block",
+    "trial",
+    "holder_id",
+    "holder_side",
+    "holder_rest_target_distance",
+    "arm_length_A",
+    "arm_length_B",
+    "passed",
+)
+
+
+@njit(cache=True)
+def _integrate(
+    alpha: np.ndarray, start: np.ndarray, n_steps: int, step: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    n_cand, n = alpha.shape
+    x_out = np.empty((n_cand, n))
+    d_prev = np.empty((n_cand, n))
+    d_alpha = np.empty((n_cand, n))
+    for c in range(n_cand):
+        x = 0.0
+        for t in range(n):
+            if start[t]:
+                x = 0.0
+            a = alpha[c, t]
+            if math.isnan(a):
+                d_prev[c, t] = 1.0
+                d_alpha[c, t] = 0.0
+                x_out[c, t] = x
+                continue
+            gp = 1.0
+            ga = 0.0
+            for _ in range(n_steps):
+                slope = 1.0 + step * (1.0 - 3.0 * x * x)
+                x = x + step * decision_rate(x, a)
+                gp *= slope
+                ga = ga * slope - step
+            x_out[c, t] = x
+            d_prev[c, t] = gp
+            d_alpha[c, t] = ga
+    return x_out, d_prev, d_alpha
+
+
+def integrate_sequences(
+    alpha: np.ndarray,
+    start: np.ndarray,
+    *,
+    n_steps: int = 100,
+    step: float = 0.01,
+    gradient: bool = False,
+) -> np.ndarray | tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Integrate equation (3)/(5) trial after trial, carrying the state (hysteresis).
+
+    Element ``t`` starts from the state element ``t - 1`` ended with (from 0 where
+    ``start[t]`` is True) and runs ``n_steps`` Euler steps of ``x' = -alpha + x - x^3`` at
+    the constant drive ``alpha[t]``. A NaN drive leaves the state unchanged (a trial whose
+    drive is unknown).
+
+    Parameters
+    ----------
+    alpha : numpy.ndarray
+        Drives, shape ``(n,)`` or ``(n_candidates, n)`` (one row per parameter candidate,
+        all integrated in one compiled loop).
+    start : numpy.ndarray of bool, shape ``(n,)``
+        True where a new sequence (a block, or an actor's first pick-up in a block) begins.
+    n_steps, step : int, float
+        Euler steps per trial and step size (the paper: 100 and 0.01).
+    gradient : bool
+        Also return ``dx[t]/dx[t-1]`` and ``dx[t]/dalpha[t]`` (for the fit's gradient).
+
+    Returns
+    -------
+    numpy.ndarray or tuple of numpy.ndarray
+        The states after each trial, shaped like ``alpha``; with ``gradient`` the two
+        derivative arrays as well.
+
+    Raises
+    ------
+    InputError
+        If the shapes disagree, ``alpha`` holds infinities, or a step option is invalid.
+
+    Examples
+    --------
+    >>> x = integrate_sequences(np.array([-1.0, 0.2, 0.2]), np.array([True, False, False]))
+    >>> (x > 0).tolist()  # a weak opposite drive does not undo the decision: hysteresis
+    [True, True, True]
+    """
+    a = np.asarray(alpha, dtype=float)
+    one = a.ndim == 1
+    a2 = a[None, :] if one else a
+    s = np.asarray(start, dtype=bool)
+    if a2.ndim != 2 or s.ndim != 1 or s.shape[0] != a2.shape[1]:
+        raise InputError(
+            f"integrate_sequences: alpha of shape {a.shape} and start of shape {s.shape} do "
+            "not match; expected alpha (n,) or (n_candidates, n) and start (n,)"
+        )
+    if np.isinf(a2).any():
+        raise InputError("integrate_sequences: alpha must be finite or NaN (unknown), got inf")
+    if isinstance(n_steps, bool) or not isinstance(n_steps, int | np.integer) or n_steps < 1:
+        raise InputError(f"integrate_sequences: n_steps must be an integer >= 1, got {n_steps!r}")
+    if not (isinstance(step, int | float) and math.isfinite(step) and step > 0):
+        raise InputError(f"integrate_sequences: step must be a finite number > 0, got {step!r}")
+    x, dp, da = _integrate(np.ascontiguousarray(a2), s, int(n_steps), float(step))
+    if one:
+        x, dp, da = x[0], dp[0], da[0]
+    return (x, dp, da) if gradient else x
+
+
+def sequence_starts(keys: pd.DataFrame) -> np.ndarray:
+    """True where a row's key differs from the previous row's (the start of a sequence).
+
+    Parameters
+    ----------
+    keys : pandas.DataFrame
+        The columns that identify a sequence (e.g. ``session_id, block``), rows in
+        sequence order.
+
+    Returns
+    -------
+    numpy.ndarray of bool
+        ``start`` for :func:`integrate_sequences`.
+
+    Examples
+    --------
+    >>> sequence_starts(pd.DataFrame({"b": [1, 1, 2]})).tolist()
+    [True, False, True]
+    """
+    if keys.empty:
+        return np.zeros(0, dtype=bool)
+    changed = (keys != keys.shift(1)).any(axis=1).to_numpy(dtype=bool, copy=True)
+    changed[0] = True
+    return changed
+
+
+def _check_table(table: pd.DataFrame, needs: Sequence[str], name: str) -> None:
+    if not isinstance(table, pd.DataFrame):
+        raise InputError(f"{name}: expected a DataFrame, got {type(table).__name__}")
+    missing = [c for c in needs if c not in table.columns]
+    if missing:
+        raise InputError(f"{name}: missing column(s) {missing}")
+
+
+def _positive(value: Any, name: str) -> float:
+    ok = isinstance(value, int | float | np.floating) and not isinstance(value, bool)
+    if not (ok and math.isfinite(value) and value > 0):
+        raise InputError(f"{name}: expected a finite number > 0, got {value!r}")
+    return float(value)
+
+
+def pickup_drives(
+    table: pd.DataFrame,
+    *,
+    sigma: float = 2.8,
+    delta_a: Any = None,
+    delta_b: Any = None,
+    height_ref_m: float = 1.70,
+) -> np.ndarray:
+    """Equation (6) for the actor on side A, one value per row of a pick-up table.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        From :func:`papa_analysis.decisions.datasets.pickup_decisions`.
+    sigma : float
+        ``sigma`` of equation (6).
+    delta_a, delta_b : array-like, optional
+        Height scalings of the two sides; default ``height / height_ref_m``.
+    height_ref_m : float
+        Reference height of the default scaling (m).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``alpha_p,A``; NaN where a hand position is unknown.
+
+    Raises
+    ------
+    InputError
+        If a column is missing or an option is not a positive number.
+
+    Examples
+    --------
+    >>> t = pd.DataFrame({"hand_disc_distance_A": [0.3], "hand_disc_distance_B": [0.6],
+    ...                   "arm_length_A": [0.6], "arm_length_B": [0.6],
+    ...                   "height_A": [1.7], "height_B": [1.7]})
+    >>> pickup_drives(t).round(3).tolist()
+    [-1.4]
+    """
+    _check_table(table, _PICKUP_NEEDS[4:], "table")
+    sigma = _positive(sigma, "sigma")
+    height_ref_m = _positive(height_ref_m, "height_ref_m")
+    col = {c: table[c].to_numpy(dtype=float) for c in _PICKUP_NEEDS[4:]}
+    da = col["height_A"] / height_ref_m if delta_a is None else np.asarray(delta_a, dtype=float)
+    db = col["height_B"] / height_ref_m if delta_b is None else np.asarray(delta_b, dtype=float)
+    return pickup_drive(
+        col["hand_disc_distance_A"],
+        col["arm_length_A"],
+        da,
+        col["hand_disc_distance_B"],
+        col["arm_length_B"],
+        db,
+        sigma,
+    )
+
+
+def holder_reach(table: pd.DataFrame) -> np.ndarray:
+    """The holder's arm length (reach ``R_s``) on each row of a pass table.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        From :func:`papa_analysis.decisions.datasets.pass_decisions`.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``arm_length_A`` where side A holds, else ``arm_length_B`` (m).
+
+    Examples
+    --------
+    >>> t = pd.DataFrame({"holder_side": ["A", "B"], "arm_length_A": [0.5, 0.5],
+    ...                   "arm_length_B": [0.6, 0.6]})
+    >>> holder_reach(t).tolist()
+    [0.5, 0.6]
+    """
+    a = table["holder_side"].astype(object).eq("A").to_numpy()
+    return np.where(a, table["arm_length_A"].to_numpy(float), table["arm_length_B"].to_numpy(float))
+
+
+def sequence_order(table: pd.DataFrame, keys: Sequence[str]) -> tuple[np.ndarray, np.ndarray]:
+    """Row order and sequence starts for carrying a decision state through ``table``.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        Rows with the ``keys`` columns and ``trial``.
+    keys : sequence of str
+        Columns that identify one sequence (e.g. ``session_id, block``).
+
+    Returns
+    -------
+    order : numpy.ndarray of int
+        Row positions sorted by ``keys`` then ``trial``.
+    start : numpy.ndarray of bool
+        In that order: True at the first row of each sequence.
+
+    Examples
+    --------
+    >>> t = pd.DataFrame({"block": [2, 1, 1], "trial": [1, 2, 1]})
+    >>> order, start = sequence_order(t, ["block"])
+    >>> order.tolist(), start.tolist()
+    ([2, 1, 0], [True, False, True])
+    """
+    keys = list(keys)
+    ordered = table[[*keys, "trial"]].reset_index(drop=True)
+    ordered = ordered.astype(
+        {k: str for k in keys if not pd.api.types.is_numeric_dtype(ordered[k])}
+    )
+    ordered = ordered.sort_values([*keys, "trial"], kind="stable")
+    return ordered.index.to_numpy(), sequence_starts(ordered[keys])
+
+
+#: Columns identifying the sequence a pick-up state is carried along (one per block).
+PICKUP_SEQUENCE: tuple[str, ...] = ("session_id", "block")
+#: Columns identifying the sequence a pass state is carried along (each actor in a block).
+PASS_SEQUENCE: tuple[str, ...] = ("session_id", "block", "holder_id")
+
+
+def carried_states(
+    table: pd.DataFrame, alpha: np.ndarray, keys: Sequence[str], params: DecisionParams
+) -> np.ndarray:
+    """States after each row's integration, carried along the ``keys`` sequences.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        Rows with ``keys`` and ``trial``.
+    alpha : numpy.ndarray
+        Each row's drive (NaN: unknown, the state is carried unchanged).
+    keys : sequence of str
+        :data:`PICKUP_SEQUENCE` or :data:`PASS_SEQUENCE`.
+    params : DecisionParams
+        Euler steps and step size.
+
+    Returns
+    -------
+    numpy.ndarray
+        The states, in the table's row order.
+
+    Examples
+    --------
+    >>> t = pd.DataFrame({"block": [1, 1], "trial": [2, 1]})
+    >>> (carried_states(t, np.array([0.2, -1.0]), ["block"], DecisionParams()) > 0).tolist()
+    [True, True]
+    """
+    order, start = sequence_order(table, keys)
+    x = np.empty(len(table))
+    x[order] = integrate_sequences(
+        np.asarray(alpha, dtype=float)[order], start, n_steps=params.n_steps, step=params.step
+    )
+    return x
+
+
+def predict_pickups(
+    table: pd.DataFrame,
+    *,
+    sigma: float = 2.8,
+    params: DecisionParams | None = None,
+) -> pd.DataFrame:
+    """Predict who picks up each disc from equations (5)-(6), carrying the state.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        A pick-up table (:func:`~papa_analysis.decisions.datasets.pickup_decisions`); the
+        state is carried in trial order within each block, whatever the row order.
+    sigma : float
+        ``sigma`` of equation (6) (the paper: 2.8).
+    params : DecisionParams, optional
+        Euler steps, step size and the reference height of ``delta = height / height_ref``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per trial: ``session_id, block, trial``, ``observed`` (pickup_side, missing
+        if nobody picked up), ``alpha`` (equation 6 for side A; NaN if a hand is unknown),
+        ``x`` (side A's state after the trial's integration), ``predicted`` (A if ``x > 0``
+        else B; missing when the drive is unknown), ``correct`` (boolean, missing when
+        either side is missing).
+
+    Raises
+    ------
+    InputError
+        If a column is missing or an option is invalid.
+
+    Examples
+    --------
+    >>> t = pd.DataFrame({"session_id": ["s", "s"], "block": [1, 1], "trial": [1, 2],
+    ...     "pickup_side": ["A", "B"], "hand_disc_distance_A": [0.3, 0.9],
+    ...     "hand_disc_distance_B": [0.9, 0.3], "arm_length_A": [0.6, 0.6],
+    ...     "arm_length_B": [0.6, 0.6], "height_A": [1.7, 1.7], "height_B": [1.7, 1.7]})
+    >>> predict_pickups(t)["predicted"].tolist()
+    ['A', 'B']
+    """
+    _check_table(table, _PICKUP_NEEDS, "table")
+    params = DecisionParams() if params is None else params
+    alpha = pickup_drives(table, sigma=sigma, height_ref_m=params.height_ref_m)
+    x = carried_states(table, alpha, PICKUP_SEQUENCE, params)
+    known = np.isfinite(alpha)
+    predicted = pd.Series(np.where(x > 0, "A", "B"), dtype=object).where(known, None)
+    observed = table["pickup_side"].astype(object).reset_index(drop=True)
+    return _prediction_frame(table, observed, alpha, x, predicted)
+
+
+def predict_passes(
+    table: pd.DataFrame,
+    *,
+    sigma_s: float | None = None,
+    delta_s: float | None = None,
+    params: DecisionParams | None = None,
+) -> pd.DataFrame:
+    """Predict each pass decision from equations (3)-(4), carrying each actor's state.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        A pass table (:func:`~papa_analysis.decisions.datasets.pass_decisions`).
+    sigma_s, delta_s : float, optional
+        Parameters of equation (4); default ``params.sigma_s`` and ``params.delta_s`` (the
+        paper gives no values: these are the package's documented assumptions).
+    params : DecisionParams, optional
+        Defaults for the above and the Euler steps.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per pass decision, in the table's order: ``session_id, block, trial``,
+        ``observed`` (bool passed), ``alpha`` (equation 4), ``x`` (the holder's pass state
+        after the trial), ``predicted`` (``x > 0``), ``correct``.
+
+    Raises
+    ------
+    InputError
+        If a column is missing or an option is invalid.
+
+    Examples
+    --------
+    >>> t = pd.DataFrame({"session_id": ["s"] * 2, "block": [1, 1], "trial": [1, 2],
+    ...     "holder_id": ["p", "p"], "holder_side": ["A", "A"],
+    ...     "holder_rest_target_distance": [0.9, 0.5], "arm_length_A": [0.56, 0.56],
+    ...     "arm_length_B": [0.56, 0.56], "passed": [True, False]})
+    >>> predict_passes(t)["predicted"].tolist()
+    [True, False]
+    """
+    _check_table(table, _PASS_NEEDS, "table")
+    params = DecisionParams() if params is None else params
+    sigma_s = params.sigma_s if sigma_s is None else _positive(sigma_s, "sigma_s")
+    delta_s = params.delta_s if delta_s is None else _positive(delta_s, "delta_s")
+    alpha = pass_drive(
+        table["holder_rest_target_distance"].to_numpy(dtype=float),
+        holder_reach(table),
+        sigma_s,
+        delta_s,
+    )
+    x = carried_states(table, alpha, PASS_SEQUENCE, params)
+    known = np.isfinite(alpha)
+    predicted = pd.Series(x > 0, dtype="boolean").where(known, pd.NA)
+    observed = table["passed"].astype("boolean").reset_index(drop=True)
+    return _prediction_frame(table, observed, alpha, x, predicted)
+
+
+def _prediction_frame(
+    table: pd.DataFrame, observed: pd.Series, alpha: np.ndarray, x: np.ndarray, predicted: pd.Series
+) -> pd.DataFrame:
+    both = observed.notna() & predicted.notna()
+    correct = pd.Series(pd.NA, index=observed.index, dtype="boolean")
+    correct[both] = (observed[both].astype(object) == predicted[both].astype(object)).to_numpy()
+    out = table[["session_id", "block", "trial"]].reset_index(drop=True).copy()
+    out["observed"] = observed
+    out["alpha"] = alpha
+    out["x"] = x
+    out["predicted"] = predicted
+    out["correct"] = correct
+    return out
+
+
+def pair_accuracy(predictions: pd.DataFrame) -> pd.DataFrame:
+    """Proportion of decisions predicted correctly in each session (pair).
+
+    Parameters
+    ----------
+    predictions : pandas.DataFrame
+        From :func:`predict_pickups` or :func:`predict_passes`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per session: ``session_id``, ``n`` (decisions with both an observation and
+        a prediction), ``n_correct``, ``accuracy`` (NaN when ``n`` is 0).
+
+    Raises
+    ------
+    InputError
+        If a column is missing.
+
+    Examples
+    --------
+    >>> p = pd.DataFrame({"session_id": ["s", "s"], "correct": [True, False]})
+    >>> pair_accuracy(p)["accuracy"].tolist()
+    [0.5]
+    """
+    _check_table(predictions, ("session_id", "correct"), "predictions")
+    scored = predictions.assign(
+        _n=predictions["correct"].notna().astype(int),
+        _k=predictions["correct"].fillna(False).astype(bool).astype(int),
+    )
+    out = scored.groupby("session_id", sort=True, observed=True)[["_n", "_k"]].sum().reset_index()
+    out = out.rename(columns={"_n": "n", "_k": "n_correct"})
+    out["accuracy"] = out["n_correct"] / out["n"].where(out["n"] > 0)
+    return out
+
+
+def accuracy_summary(pairs: pd.DataFrame, *, paper: dict[str, float] | None = None) -> pd.DataFrame:
+    """Mean, SD, min and max of the per-pair accuracies, beside the paper's figures.
+
+    Parameters
+    ----------
+    pairs : pandas.DataFrame
+        From :func:`pair_accuracy`.
+    paper : dict, optional
+        The paper's figures by statistic (default :data:`PAPER_PICKUP_ACCURACY`); pass an
+        empty dict when there is none (the pass decision).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per statistic (``mean``, ``sd`` — sample SD over pairs —, ``min``, ``max``,
+        ``n_pairs``): ``statistic``, ``ours``, ``paper`` (NaN where the paper gives none).
+
+    Raises
+    ------
+    InputError
+        If ``pairs`` lacks an ``accuracy`` column.
+
+    Examples
+    --------
+    >>> s = accuracy_summary(pd.DataFrame({"accuracy": [0.7, 0.9]}))
+    >>> s.set_index("statistic").loc["mean"].round(2).tolist()
+    [0.8, 0.78]
+    """
+    _check_table(pairs, ("accuracy",), "pairs")
+    paper = PAPER_PICKUP_ACCURACY if paper is None else paper
+    acc = pairs["accuracy"].dropna().to_numpy(dtype=float)
+    ours = {
+        "mean": float(acc.mean()) if acc.size else math.nan,
+        "sd": float(acc.std(ddof=1)) if acc.size > 1 else math.nan,
+        "min": float(acc.min()) if acc.size else math.nan,
+        "max": float(acc.max()) if acc.size else math.nan,
+        "n_pairs": float(acc.size),
+    }
+    paper_n = {"n_pairs": 10.0} if paper is PAPER_PICKUP_ACCURACY else {}
+    return pd.DataFrame(
+        {
+            "statistic": list(ours),
+            "ours": list(ours.values()),
+            "paper": [paper.get(k, paper_n.get(k, math.nan)) for k in ours],
+        }
+    )
+
+
+@dataclass(frozen=True)
+class ModelPrediction:
+    """Outcome of :func:`model_prediction`.
+
+    Attributes
+    ----------
+    decision : {"pickup", "pass"}
+        Which decision was predicted.
+    predictions : pandas.DataFrame
+        Per trial, as :func:`predict_pickups` / :func:`predict_passes`.
+    pairs : pandas.DataFrame
+        Per session, as :func:`pair_accuracy`.
+    summary : pandas.DataFrame
+        As :func:`accuracy_summary` (the paper's figures exist for the pick-up only).
+    """
+
+    decision: str
+    predictions: pd.DataFrame
+    pairs: pd.DataFrame
+    summary: pd.DataFrame
+
+
+def model_prediction(
+    data: Any,
+    decision: Literal["pickup", "pass"] = "pickup",
+    *,
+    conditions: Sequence[str] | None = ("HHI",),
+    sigma: float = 2.8,
+    sigma_s: float | None = None,
+    delta_s: float | None = None,
+    params: DecisionParams | None = None,
+) -> ModelPrediction:
+    """The paper's validation of the decision model: predict, score per pair, summarise.
+
+    Parameters
+    ----------
+    data : papa_analysis.io.Dataset or pandas.DataFrame
+        A dataset, or a decision table already built for ``decision``.
+    decision : {"pickup", "pass"}
+        Which decision.
+    conditions : sequence of str, optional
+        With a dataset: keep these conditions (default HHI, as the paper validated on the
+        human pairs; None keeps all).
+    sigma : float
+        ``sigma`` of equation (6), for the pick-up.
+    sigma_s, delta_s : float, optional
+        Parameters of equation (4), for the pass (default from ``params``).
+    params : DecisionParams, optional
+        Euler steps, reference height and pass defaults.
+
+    Returns
+    -------
+    ModelPrediction
+        Per-trial predictions, per-pair accuracies and their summary beside the paper's.
+
+    Raises
+    ------
+    InputError
+        For an unknown decision or invalid data.
+
+    References
+    ----------
+    The paper's section 3.1: 78 % (SD 12.2 %, 59-96.7 %) of pick-ups predicted, per pair.
+
+    Examples
+    --------
+    >>> from papa_analysis.io import load_dataset
+    >>> result = model_prediction(load_dataset("tests/data/example-dataset"), conditions=None)
+    >>> result.pairs["session_id"].tolist()
+    ['S01', 'S02']
+    """
+    if decision not in ("pickup", "pass"):
+        raise InputError(f"decision: expected 'pickup' or 'pass', got {decision!r}")
+    if isinstance(data, pd.DataFrame):
+        table = data
+    else:
+        build = pickup_decisions if decision == "pickup" else pass_decisions
+        table = build(data, conditions=conditions)
+    if decision == "pickup":
+        predictions = predict_pickups(table, sigma=sigma, params=params)
+        paper: dict[str, float] | None = None
+    else:
+        predictions = predict_passes(table, sigma_s=sigma_s, delta_s=delta_s, params=params)
+        paper = {}
+    pairs = pair_accuracy(predictions)
+    return ModelPrediction(decision, predictions, pairs, accuracy_summary(pairs, paper=paper))

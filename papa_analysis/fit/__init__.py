@@ -1,0 +1,59 @@
+"""Fit the decision model's parameters (equations 4 and 6) to observed decisions.
+
+- :func:`fit_pickup`, :func:`fit_pass`: maximum-likelihood fits (pooled, per pair or per
+  participant) with Wald or block/session bootstrap intervals, accuracy and
+  cross-validated accuracy on held-out blocks (``fit``; the likelihood is in
+  ``likelihood``, the optimiser in ``_optimise``, the bootstrap in ``bootstrap``).
+- :func:`parameter_recovery`, :func:`plot_recovery`, :class:`ModelSimulator`,
+  :func:`synthetic_decisions`, :func:`simulate_choices`: simulate with known parameters,
+  refit, report bias and coverage (``recovery``).
+
+``docs/fitting.md`` documents the likelihood.
+"""
+
+from papa_analysis.fit.bootstrap import bootstrap_estimates, percentile_intervals, resample_units
+from papa_analysis.fit.fit import FitResult, FitWarning, fit_pass, fit_pickup
+from papa_analysis.fit.likelihood import (
+    Design,
+    Parameterisation,
+    check_identifiable,
+    log_likelihood,
+    log_likelihood_and_gradient,
+    parameterisation,
+    pass_design,
+    pickup_design,
+)
+from papa_analysis.fit.recovery import (
+    ModelSimulator,
+    RecoveryResult,
+    parameter_recovery,
+    plot_recovery,
+    recovery_summary,
+    simulate_choices,
+    synthetic_decisions,
+)
+
+__all__ = [
+    "Design",
+    "FitResult",
+    "FitWarning",
+    "ModelSimulator",
+    "Parameterisation",
+    "RecoveryResult",
+    "bootstrap_estimates",
+    "check_identifiable",
+    "fit_pass",
+    "fit_pickup",
+    "log_likelihood",
+    "log_likelihood_and_gradient",
+    "parameter_recovery",
+    "parameterisation",
+    "pass_design",
+    "percentile_intervals",
+    "pickup_design",
+    "plot_recovery",
+    "recovery_summary",
+    "resample_units",
+    "simulate_choices",
+    "synthetic_decisions",
+]

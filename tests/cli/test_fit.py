@@ -1,0 +1,152 @@
+"""``papa fit``: CSV output, options, clear errors."""
+
+from __future__ import annotations
+
+import pandas as pd
+import pytest
+
+from papa_analysis.cli import main
+from papa_analysis.io import save_dataset
+from papa_analysis.simulate import Protocol, StudyConfig, simulate_study
+
+# Expected diagnostics of weakly determined fits; tests that need them use pytest.warns.
+pytestmark = pytest.mark.filterwarnings("ignore::papa_analysis.fit.fit.FitWarning")
+
+
+@pytest.fixture(scope="module")
+def study(tmp_path_factory):
+    config = StudyConfig(protocol=Protocol(n_trials=40))
+    ds = simulate_study(n_hhi=2, n_deception=1, n_informed=0, seed=5, config=config, jobs=1)
+    path = tmp_path_factory.mktemp("fit") / "study"
+    save_dataset(ds, path)
+    return path
+
+
+def test_fit_pickup_writes_estimates(study, tmp_path, capsys):
+    out = tmp_path / "fit.csv"
+    preds = tmp_path / "pred.csv"
+    code = main(
+        [
+            "fit",
+            str(study),
+            "--decision",
+            "pickup",
+            "--out",
+            str(out),
+            "--predictions",
+            str(preds),
+            "--cv-folds",
+            "0",
+            "--no-progress",
+        ]
+    )
+    assert code == 0
+    table = pd.read_csv(out)
+    assert table["parameter"].tolist() == ["sigma", "kappa"]
+    assert {"estimate", "ci_low", "ci_high", "log_likelihood", "accuracy", "cv_accuracy"} <= set(
+        table.columns
+    )
+    assert (table["decision"] == "pickup").all() and (table["delta"] == "height").all()
+    assert len(pd.read_csv(preds)) == 3 * 2 * 40
+    printed = capsys.readouterr().out
+    assert "sigma" in printed and f"wrote {out}" in printed
+
+
+def test_fit_pass_by_pair_with_bootstrap(study, tmp_path):
+    out = tmp_path / "pass.csv"
+    code = main(
+        [
+            "fit",
+            str(study),
+            "--decision",
+            "pass",
+            "--by",
+            "pair",
+            "--bootstrap",
+            "3",
+            "--condition",
+            "HHI",
+            "--cv-folds",
+            "0",
+            "--out",
+            str(out),
+            "--no-progress",
+        ]
+    )
+    assert code == 0
+    table = pd.read_csv(out)
+    assert set(table["group"]) <= {"hhi01", "hhi02"}
+    fitted = table[table["estimate"].notna()]
+    assert (fitted["ci_method"] == "bootstrap-block").all()
+
+
+def test_fit_exponent_delta(study, tmp_path):
+    out = tmp_path / "exp.csv"
+    assert (
+        main(
+            [
+                "fit",
+                str(study),
+                "--decision",
+                "pickup",
+                "--delta",
+                "exponent",
+                "--cv-folds",
+                "0",
+                "--out",
+                str(out),
+                "--no-progress",
+            ]
+        )
+        == 0
+    )
+    assert "gamma" in set(pd.read_csv(out)["parameter"])
+
+
+def test_errors_are_one_clear_line(study, tmp_path, capsys):
+    assert (
+        main(
+            [
+                "fit",
+                str(study),
+                "--decision",
+                "pass",
+                "--delta",
+                "height",
+                "--out",
+                str(tmp_path / "x.csv"),
+            ]
+        )
+        == 1
+    )
+    assert "--delta applies to the pick-up decision only" in capsys.readouterr().err
+    assert (
+        main(
+            [
+                "fit",
+                str(study),
+                "--decision",
+                "pickup",
+                "--out",
+                str(tmp_path / "missing" / "x.csv"),
+            ]
+        )
+        == 1
+    )
+    assert "does not exist" in capsys.readouterr().err
+    assert (
+        main(
+            [
+                "fit",
+                str(study),
+                "--decision",
+                "pickup",
+                "--condition",
+                "HAI-informed",
+                "--out",
+                str(tmp_path / "x.csv"),
+            ]
+        )
+        == 1
+    )
+    assert "no trial left" in capsys.readouterr().err
