@@ -21,6 +21,13 @@ class Text:
 
 
 @dataclass(frozen=True)
+class Code:
+    """Preformatted text (a tree in Weka's layout, a log), shown as is."""
+
+    text: str
+
+
+@dataclass(frozen=True)
 class Figure:
     """A matplotlib figure; ``name`` becomes ``figures/<name>.png`` and ``.svg``."""
 
@@ -47,7 +54,7 @@ class Missing:
     why: str
 
 
-Block = Text | Figure | Table | Missing
+Block = Text | Code | Figure | Table | Missing
 
 
 @dataclass(frozen=True)

@@ -12,7 +12,7 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import pandas as pd
 
-from papa_analysis.report.document import Figure, Missing, Section, Table, Text
+from papa_analysis.report.document import Code, Figure, Missing, Section, Table, Text
 
 CSS = """
 body{font-family:system-ui,-apple-system,Segoe UI,sans-serif;max-width:1100px;margin:2em auto;
@@ -22,7 +22,8 @@ table{border-collapse:collapse;margin:.6em 0;font-size:.9em}
 td,th{border:1px solid #ccc;padding:.2em .5em;text-align:right}th{background:#f2f2f2}
 td:first-child,th:first-child{text-align:left}
 figure{margin:1em 0}figcaption,.caption{color:#555;font-size:.9em}
-img{max-width:100%}.missing{background:#fff4e5;border-left:4px solid #f0a020;padding:.4em .8em}
+img{max-width:100%}pre{background:#f7f7f7;padding:.6em;overflow-x:auto}
+.missing{background:#fff4e5;border-left:4px solid #f0a020;padding:.4em .8em}
 .banner{background:#e8f0fe;border-left:4px solid #3a6fd8;padding:.6em 1em}
 .same{color:#137333}.differs{color:#b3261e}code{background:#f4f4f4;padding:0 .2em}
 """
@@ -66,6 +67,8 @@ def _toc(sections: Sequence[Section]) -> str:
 def _render_block(block: object, out: Path) -> tuple[str, str]:
     if isinstance(block, Text):
         return f"<p>{_inline(block.text)}</p>", block.text
+    if isinstance(block, Code):
+        return f"<pre>{html.escape(block.text)}</pre>", f"```\n{block.text}\n```"
     if isinstance(block, Missing):
         text = f"Not computed: {block.what} — {block.why}"
         return (

@@ -9,12 +9,14 @@ from pathlib import Path
 from papa_analysis import __version__
 from papa_analysis.io import load_dataset, save_dataset
 from papa_analysis.report.runner import Context, ReportResult, Stage, build_report
-from papa_analysis.report.sections import hai, model, movement, passes, published
+from papa_analysis.report.sections import decisions, hai, model, movement, passes, published
 
 STAGES: tuple[Stage, ...] = (
     *model.STAGES,
+    *decisions.STAGES[:1],
     *passes.STAGES,
     *movement.STAGES,
+    *decisions.STAGES[1:],
     *hai.STAGES,
     *published.STAGES,
 )

@@ -1,0 +1,120 @@
+"""HHI decisions: the C4.5 trees of pick-up and pass (section 2.2.1), and the decision
+model's trial-by-trial validation and fitted parameters (section 3.1)."""
+
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+
+from papa_analysis.decisions import decision_tree_analysis, model_prediction, plot_tree
+from papa_analysis.decisions.analysis import PAPER_RESULTS
+from papa_analysis.errors import NotIdentifiableError
+from papa_analysis.fit import fit_pass, fit_pickup
+from papa_analysis.io.dataset import Dataset
+from papa_analysis.report.document import Code, Comparison, Figure, Section, Table, Text
+from papa_analysis.report.runner import Context, Stage
+from papa_analysis.report.sections._common import sessions_of, verdict
+
+#: Attributes whose use by the final tree matches the paper's description of each tree.
+PAPER_ATTRIBUTES = {
+    "pickup": ("hand_disc_distance",),
+    "pass": ("rest_target_distance",),
+}
+
+
+def build_trees(dataset: Dataset, ctx: Context, section: Section) -> None:
+    """C4.5 (J48 -M 50, 10-fold CV) with the paper's attribute exclusion, per decision."""
+    if not sessions_of(dataset, "HHI"):
+        raise NotIdentifiableError("the dataset has no HHI sessions")
+    section.add(
+        Text(
+            "C4.5 as Weka's J48 builds it (confidence 0.25, minimum node size 50), "
+            "10-fold cross-validation; an attribute is excluded when the tree does not "
+            "use it or removing it changes the CV accuracy by less than 3 points."
+        )
+    )
+    for decision, title in (("pickup", "Pick-up decision"), ("pass", "Pass decision")):
+        result = decision_tree_analysis(
+            dataset, decision, random_state=ctx.seed or 1, jobs=ctx.jobs
+        )
+        paper = PAPER_RESULTS[decision]
+        section.add(
+            Text(
+                f"*{title}*: {result.n} decisions, CV accuracy "
+                f"{100 * result.accuracy:.1f} % (paper {100 * paper['accuracy']:.0f} %)."
+            ),
+            Code(result.tree_text or "(a single leaf)"),
+        )
+        if result.tree is not None:
+            fig, ax = plt.subplots(figsize=(9, 3.6), layout="constrained")
+            plot_tree(result.tree, ax=ax)
+            section.add(Figure(f"tree_{decision}", fig, f"The final {decision} tree."))
+        section.add(
+            Table(f"tree_{decision}_summary", result.summary, "Ours beside the paper's."),
+            Table(f"tree_{decision}_attributes", result.attributes, "Final attributes."),
+            Table(f"tree_{decision}_elimination", result.steps, "Each elimination step."),
+        )
+        used = set(result.attributes["attribute"])
+        wanted = PAPER_ATTRIBUTES[decision]
+        section.comparisons.append(
+            Comparison(
+                f"{decision} tree: attributes kept and CV accuracy",
+                "Section 2.2.1",
+                f"{paper['attributes']}; {100 * paper['accuracy']:.0f} %",
+                f"{', '.join(sorted(used)) or '(none)'}; {100 * result.accuracy:.1f} %",
+                verdict(any(w in a for a in used for w in wanted)),
+                f"same when the tree keeps a {' or '.join(wanted)} attribute",
+            )
+        )
+
+
+def build_model(dataset: Dataset, ctx: Context, section: Section) -> None:
+    """Pick-ups predicted from equations (5)-(6) per HHI pair, and sigma/delta fitted."""
+    if not sessions_of(dataset, "HHI"):
+        raise NotIdentifiableError("the dataset has no HHI sessions")
+    pred = model_prediction(dataset, "pickup")
+    mean = float(pred.summary.set_index("statistic").loc["mean", "ours"])
+    section.add(
+        Text(
+            "Each trial's pick-up predicted from equations (5)-(6) with sigma = 2.8, the "
+            "hands at the disc's appearance, heights and arm lengths, the decision state "
+            "carried from trial to trial as in the agent."
+        ),
+        Table("model_prediction_pairs", pred.pairs, "Accuracy per HHI pair."),
+        Table("model_prediction_summary", pred.summary, "Ours beside the paper's."),
+    )
+    section.comparisons.append(
+        Comparison(
+            "pick-up decisions predicted by the model per pair (sigma = 2.8)",
+            "Section 3.1",
+            "78 % (SD 12.2 %, 59-96.7 %)",
+            f"{100 * mean:.1f} %",
+            verdict(mean > 0.5),
+            "same when the model predicts better than chance",
+        )
+    )
+    fits = [
+        fit_pickup(dataset, conditions=["HHI"], random_state=ctx.seed, jobs=ctx.jobs),
+        fit_pass(dataset, conditions=["HHI"], random_state=ctx.seed, jobs=ctx.jobs),
+    ]
+    section.add(
+        Text(
+            "sigma and delta fitted to the HHI decisions by maximum likelihood "
+            "(logistic in the carried decision state; docs/fitting.md), pooled, delta "
+            "from height; Wald 95 % intervals, accuracy on held-out blocks."
+        )
+    )
+    for fit in fits:
+        section.add(Table(f"fit_{fit.decision}", fit.table(), f"Fitted {fit.decision} parameters."))
+        for message in fit.warnings:
+            section.add(Text(f"Fit warning ({fit.decision}): {message}"))
+
+
+STAGES = [
+    Stage("trees", "Decision trees (HHI)", "Section 2.2.1", build_trees),
+    Stage(
+        "model-validation",
+        "Decision model: validation and fitted parameters",
+        "Section 3.1",
+        build_model,
+    ),
+]
