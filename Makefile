@@ -37,6 +37,9 @@ format: $(STAMP) ## apply ruff formatting and safe fixes
 report: $(STAMP) ## simulate the default study (cached) and write the report under reports/
 	$(BIN)/papa report $(REPORT_DATA) --simulate-default --seed $(REPORT_SEED) --out reports/default-study
 
+simulate: $(STAMP) ## simulate the default study afresh into reports/default-study/data
+	$(BIN)/papa simulate --out $(REPORT_DATA) --seed $(REPORT_SEED) --jobs $(JOBS) --overwrite
+
 bench: $(STAMP) ## run every benchmark script and print figures beside their baselines
 	@for b in benchmarks/bench_*.py; do echo "== $$b"; $(BIN)/python $$b || exit 1; done
 
