@@ -43,6 +43,7 @@ class FieldSpec:
     minimum: float | None = None
     maximum: float | None = None
     pattern: str | None = None
+    role: str | None = None
 
 
 @dataclass(frozen=True)
@@ -120,6 +121,7 @@ def table_schema(name: str) -> TableSchema:
                 minimum=c.get("minimum"),
                 maximum=c.get("maximum"),
                 pattern=c.get("pattern"),
+                role=f.get("role"),
             )
         )
     fks = tuple(

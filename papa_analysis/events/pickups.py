@@ -37,7 +37,7 @@ EXTRA_COLUMNS = ("n_pickups", "n_releases", "dropped", "holder_source", "note")
 
 
 def event_columns() -> list[str]:
-    """The trials table's optional (event) columns, in schema order.
+    """The trials table's event columns (``"role": "event"`` in the schema), in schema order.
 
     Returns
     -------
@@ -49,7 +49,7 @@ def event_columns() -> list[str]:
     >>> event_columns()[:3]
     ['outcome', 'pickup_side', 'pickup_time']
     """
-    return [f.name for f in table_schema("trials").fields if not f.required]
+    return [f.name for f in table_schema("trials").fields if f.role == "event"]
 
 
 def derive_events(

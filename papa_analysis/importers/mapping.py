@@ -349,7 +349,7 @@ def parse_mapping(data: dict[str, Any], path: Path) -> Mapping:
         points=_points(ctx, ctx.section(data, "points", required=True)),
         transform=transform,
         participants=_participants(ctx, ctx.section(data, "participants", required=True)),
-        trial_fields=_trial_fields(ctx, ctx.section(data, "trials", required=True)),
+        trial_fields=_trial_fields(ctx, ctx.section(data, "trials")),
         holder=_holder(ctx, data.get("holder")),
         delimiter=delimiter,
         comment=comment,
@@ -586,8 +586,6 @@ def _trial_fields(ctx: _Context, table: dict[str, Any]) -> tuple[TrialField, ...
         if column is not None and (not isinstance(column, str) or not column):
             ctx.fail(f"{where} column must be a non-empty string, got {column!r}")
         out.append(TrialField(name, column, when, mapping, spec.get("value")))
-    if "color" not in {f.name for f in out}:
-        ctx.fail("[trials.color] is missing: which column (or value) gives the disc colour")
     return tuple(out)
 
 

@@ -103,7 +103,6 @@ def test_transform_round_trip_and_units():
             lambda d: d["holder"].update(B="PlayerA"),
             "value 'PlayerA' is given for more than one side",
         ),
-        (lambda d: d["trials"].pop("color"), r"\[trials.color\] is missing"),
         (
             lambda d: d["trials"].update(colour={"column": "C"}),
             r"'colour' is not a trials column.*closest: 'color'",

@@ -13,7 +13,7 @@ import pytest
 from papa_analysis.errors import InputError
 from papa_analysis.events import compare_events, derive_events
 from papa_analysis.importers import import_wide
-from papa_analysis.io import save_dataset, validate_dataset, validate_tables
+from papa_analysis.io import load_dataset, save_dataset, validate_dataset, validate_tables
 
 ROOT = Path(__file__).resolve().parents[2]
 UNITY = ROOT / "examples" / "mappings" / "unity.toml"
@@ -289,3 +289,18 @@ def test_two_dimensional_logger_and_extra_points(lab, unity):
     extra = ds.frames[ds.frames["point"] == "extra_tracker"]
     hand_b = ds.frames[ds.frames["point"] == "hand_B"]
     np.testing.assert_allclose(extra["x"].to_numpy(), hand_b["x"].to_numpy())
+
+
+def test_a_log_without_disc_or_events_imports_to_a_valid_dataset(lab, tmp_path):
+    """Other tabletop tasks: hands only, no disc, no colour, no event columns."""
+    text = (lab / "map.toml").read_text()
+    text = re.sub(r"\[points\.disc\]\n(?:[a-z] = .*\n)+", "", text)
+    text = re.sub(r"\[holder\]\n(?:.*\n)+?\n", "", text)
+    text = re.sub(r"\[trials\.[a-z_]+\]\n(?:.*\n)+?\n", "", text)
+    (lab / "map.toml").write_text(text)
+    ds = _run(lab)
+    assert "disc" not in set(ds.frames["point"].astype(str))
+    out = save_dataset(ds, tmp_path / "no-disc")
+    assert [p for p in validate_dataset(out) if p.severity == "error"] == []
+    loaded = load_dataset(out)
+    assert loaded.trials["color"].isna().all() and loaded.trials["disc_x"].isna().all()

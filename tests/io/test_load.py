@@ -162,12 +162,12 @@ def test_decimal_comma_gets_a_hint(example_copy):
 
 def test_missing_required_column_names_close_match(example_copy):
     path = example_copy / "trials.csv"
-    path.write_text(path.read_text().replace(",color,", ",colour,", 1))
+    path.write_text(path.read_text().replace(",appear_time,", ",appear_tme,", 1))
     found = errors(example_copy)
     assert any(
-        "trials.csv [trials] column 'color'" in e
+        "trials.csv [trials] column 'appear_time'" in e
         and "required column is missing" in e
-        and "did you mean 'colour'" in e
+        and "did you mean 'appear_tme'" in e
         for e in found
     )
 

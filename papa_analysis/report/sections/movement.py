@@ -3,7 +3,10 @@ peak-speed summaries and the 14-subtask table with the distance-speed correlatio
 
 from __future__ import annotations
 
+import pandas as pd
+
 from papa_analysis.errors import NotIdentifiableError
+from papa_analysis.events import movement_segments
 from papa_analysis.heatmaps import plot_heatmap, trajectory_histogram
 from papa_analysis.io.dataset import Dataset
 from papa_analysis.kinematics import (
@@ -14,7 +17,7 @@ from papa_analysis.kinematics import (
     segment_profiles,
     subtask_table,
 )
-from papa_analysis.report.document import Comparison, Figure, Section, Table, Text
+from papa_analysis.report.document import Comparison, Figure, Missing, Section, Table, Text
 from papa_analysis.report.runner import Context, Stage
 from papa_analysis.report.sections._common import (
     ALPHA,
@@ -31,9 +34,13 @@ def build(dataset: Dataset, ctx: Context, section: Section) -> None:
     hhi = sessions_of(dataset, "HHI")
     if not hhi:
         raise NotIdentifiableError("the dataset has no HHI sessions")
-    segs = segments(dataset, ctx).segments
-    segs = segs[segs["session_id"].isin(hhi)]
     frames = dataset.frames[dataset.frames["session_id"].isin(hhi)]
+    try:
+        segs = segments(dataset, ctx).segments
+    except NotIdentifiableError as exc:
+        _movements_only(frames, dataset, hhi, section, str(exc))
+        return
+    segs = segs[segs["session_id"].isin(hhi)]
     profiles = segment_profiles(frames, segs)
     example = hhi[0]
     hist = trajectory_histogram(
@@ -103,6 +110,40 @@ def build(dataset: Dataset, ctx: Context, section: Section) -> None:
             "same sign and significance at .05",
         ),
     ]
+
+
+def _movements_only(
+    frames: pd.DataFrame, dataset: Dataset, hhi: list[str], section: Section, why: str
+) -> None:
+    """Without a tracked disc there are no subtasks: profile every speed-segmented reach."""
+    moves = movement_segments(frames, blocks=dataset.blocks)
+    moves = moves[~moves["truncated"].astype(bool)].assign(subtask="movement")
+    if moves.empty:
+        raise NotIdentifiableError("no complete hand movement was found in the HHI frames")
+    profiles = segment_profiles(frames, moves)
+    fig, (left, right) = new_axes(2, width=6.2)
+    example = hhi[0]
+    hist = trajectory_histogram(
+        frames[frames["session_id"] == example], bins="figure5", geometry=dataset.geometry
+    )
+    plot_heatmap(hist, ax=left, geometry=dataset.geometry, title=f"pair {example}")
+    drawn = plot_speed_profile(group_profiles(profiles), ax=right)
+    section.add(
+        Missing("the subtask segments, the 14-subtask table and its correlation", why),
+        Text(
+            f"Instead, {len(moves)} hand movements segmented from speed alone "
+            "(papa_analysis.events.movement_segments; onset and offset at 5 % of each "
+            "movement's peak speed), profiled the same way."
+        ),
+        Figure(
+            "fig5_heatmap_and_profile",
+            fig,
+            f"Left: hand positions of pair {example}. Right: mean speed profile of all "
+            "complete movements with 95 % band.",
+        ),
+        Table("speed_profile_movements", drawn, "The profile drawn, per normalised time."),
+        Table("peak_speed_summary", peak_summary(profiles), "Peak speed and its relative time."),
+    )
 
 
 STAGES = [Stage("movement", "Movement (HHI)", "Section 2.2.2, Figure 5", build)]
