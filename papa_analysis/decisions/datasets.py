@@ -53,8 +53,6 @@ _PER_SIDE: dict[str, str] = {
     "hand_target_distance": (
         "distance of the actor's right hand to the disc's target when the disc appeared, m"
     ),
-    "hand_x": "x of the actor's right hand when the disc appeared, m",
-    "hand_y": "y of the actor's right hand when the disc appeared, m",
     "height": "the actor's standing height, m",
     "waist_height": "the actor's waist height, m (missing when the participants table lacks it)",
     "arm_length": "the actor's right-arm length, the reach R of equations (4) and (6), m",
@@ -100,6 +98,14 @@ PICKUP_LABELS: dict[str, str] = {
     "pickup_side": "label: side of the actor who first picked the disc up (missing: nobody did)",
     "picker_id": "participant_id of that actor (missing: nobody picked up)",
     "hands_known": "whether both hands' positions at disc appearance were found in the frames",
+    **{
+        f"hand_{axis}_{side}": (
+            f"{axis} of side {side}'s right hand when the disc appeared, m (not a candidate "
+            "attribute: the paper's candidates are the hand's distances, not its coordinates)"
+        )
+        for side in SIDES
+        for axis in ("x", "y")
+    },
 }
 
 #: Label and bookkeeping columns of the pass table.
@@ -169,9 +175,9 @@ def pickup_decisions(
         Sorted by session, block and trial. Key columns (:data:`KEY_COLUMNS`):
         ``session_id, block, trial, condition, actor_A, actor_B, kind_A, kind_B, color``;
         labels (:data:`PICKUP_LABELS`): ``pickup_side`` (A/B, missing when nobody picked
-        up), ``picker_id``, ``hands_known``; then the attributes of
+        up), ``picker_id``, ``hands_known``, ``hand_x_*``, ``hand_y_*``; then the attributes of
         :data:`PICKUP_ATTRIBUTES`: for each side ``hand_disc_distance_*``,
-        ``hand_target_distance_*``, ``hand_x_*``, ``hand_y_*``, ``height_*``,
+        ``hand_target_distance_*``, ``height_*``,
         ``waist_height_*``, ``arm_length_*``, ``rest_x_*``, ``rest_y_*``,
         ``rest_target_distance_*`` (m), and ``disc_x, disc_y, target_x, target_y`` (m).
 

@@ -14,7 +14,7 @@ from papa_analysis.decisions.analysis import (
     decision_tree_analysis,
     format_analysis,
 )
-from papa_analysis.decisions.datasets import pass_decisions, pickup_decisions
+from papa_analysis.decisions.datasets import candidate_attributes, pass_decisions, pickup_decisions
 from papa_analysis.errors import InputError
 from papa_analysis.simulate import Protocol, StudyConfig, simulate_study
 
@@ -35,7 +35,7 @@ def test_pickup_tree_uses_hand_distances():
     # where the hands and the disc are, or body size -- never the target or rest locations.
     assert result.tree_text.startswith("hand_disc_distance_")
     where = {
-        a for a in kept if a.startswith(("hand_disc_distance_", "hand_x_", "hand_y_", "disc_"))
+        a for a in kept if a.startswith(("hand_disc_distance_", "hand_target_distance_", "disc_"))
     }
     assert kept <= where | _BODY
     assert result.n == 1200
@@ -55,7 +55,7 @@ def test_pickup_tree_uses_hand_distances():
         "change",
     ]
     # Every candidate is either kept or dropped at exactly one step.
-    assert len(result.steps) + len(kept) == 24
+    assert len(result.steps) + len(kept) == len(candidate_attributes("pickup"))
 
 
 def test_pass_tree_uses_the_rest_to_target_distance():
