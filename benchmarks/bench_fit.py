@@ -43,6 +43,7 @@ from papa_analysis.fit import (
     pickup_design,
     plot_recovery,
 )
+from papa_analysis.fit.likelihood import PASS_COLUMNS, PICKUP_COLUMNS
 from papa_analysis.fit.recovery import theta_from
 from papa_analysis.model import integrate_decision
 from papa_analysis.model.params import DecisionParams
@@ -116,31 +117,7 @@ def speed(ds) -> tuple[pd.DataFrame, pd.DataFrame]:
                 f"  [{r.ci_low:.3f}, {r.ci_high:.3f}]"
             )
     # Only the columns the model reads: the simulator object travels to every worker.
-    pick_cols = [
-        "session_id",
-        "block",
-        "trial",
-        "pickup_side",
-        "actor_A",
-        "actor_B",
-        "hand_disc_distance_A",
-        "hand_disc_distance_B",
-        "arm_length_A",
-        "arm_length_B",
-        "height_A",
-        "height_B",
-    ]
-    pass_cols = [
-        "session_id",
-        "block",
-        "trial",
-        "holder_id",
-        "holder_side",
-        "passed",
-        "holder_rest_target_distance",
-        "arm_length_A",
-        "arm_length_B",
-    ]
+    pick_cols, pass_cols = list(PICKUP_COLUMNS), list(PASS_COLUMNS)
     hhi = pickups["condition"] == "HHI"
     return pickups.loc[hhi, pick_cols], passes.loc[passes["condition"] == "HHI", pass_cols]
 

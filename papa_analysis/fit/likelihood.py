@@ -55,6 +55,34 @@ LOG_DELTA_BOUNDS: tuple[float, float] = (math.log(0.1), math.log(10.0))
 SIGMA_S_BOUNDS: tuple[float, float] = (0.0, 4.0)
 LOG_DELTA_S_BOUNDS: tuple[float, float] = (math.log(0.05), math.log(100.0))
 
+#: Columns of a pick-up decision table that the pick-up likelihood reads.
+PICKUP_COLUMNS: tuple[str, ...] = (
+    "session_id",
+    "block",
+    "trial",
+    "pickup_side",
+    "actor_A",
+    "actor_B",
+    "hand_disc_distance_A",
+    "hand_disc_distance_B",
+    "arm_length_A",
+    "arm_length_B",
+    "height_A",
+    "height_B",
+)
+#: Columns of a pass decision table that the pass likelihood reads.
+PASS_COLUMNS: tuple[str, ...] = (
+    "session_id",
+    "block",
+    "trial",
+    "holder_id",
+    "holder_side",
+    "passed",
+    "holder_rest_target_distance",
+    "arm_length_A",
+    "arm_length_B",
+)
+
 
 @dataclass(frozen=True)
 class Design:
@@ -193,23 +221,7 @@ def pickup_design(table: pd.DataFrame, params: DecisionParams | None = None) -> 
     [0.0, 1.0]
     """
     params = DecisionParams() if params is None else params
-    _needs(
-        table,
-        (
-            "session_id",
-            "block",
-            "trial",
-            "pickup_side",
-            "actor_A",
-            "actor_B",
-            "hand_disc_distance_A",
-            "hand_disc_distance_B",
-            "arm_length_A",
-            "arm_length_B",
-            "height_A",
-            "height_B",
-        ),
-    )
+    _needs(table, PICKUP_COLUMNS)
     order, start = sequence_order(table, PICKUP_SEQUENCE)
     t = table.iloc[order].reset_index(drop=True)
     side = t["pickup_side"].astype(object)
@@ -264,20 +276,7 @@ def pass_design(table: pd.DataFrame) -> Design:
     >>> pass_design(t).v.tolist()
     [1.8, 1.0]
     """
-    _needs(
-        table,
-        (
-            "session_id",
-            "block",
-            "trial",
-            "holder_id",
-            "holder_side",
-            "passed",
-            "holder_rest_target_distance",
-            "arm_length_A",
-            "arm_length_B",
-        ),
-    )
+    _needs(table, PASS_COLUMNS)
     order, start = sequence_order(table, PASS_SEQUENCE)
     t = table.iloc[order].reset_index(drop=True)
     _column(t, "arm_length_A", positive=True)
