@@ -45,7 +45,8 @@ def build_trees(dataset: Dataset, ctx: Context, section: Section) -> None:
             Code(result.tree_text or "(a single leaf)"),
         )
         if result.tree is not None:
-            fig, ax = plt.subplots(figsize=(9, 3.6), layout="constrained")
+            width = max(9.0, 2.4 * result.tree.n_leaves_)  # room for sibling edge labels
+            fig, ax = plt.subplots(figsize=(width, 3.6), layout="constrained")
             plot_tree(result.tree, ax=ax)
             section.add(Figure(f"tree_{decision}", fig, f"The final {decision} tree."))
         section.add(
