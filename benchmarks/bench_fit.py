@@ -47,7 +47,7 @@ from papa_analysis.fit.likelihood import PASS_COLUMNS, PICKUP_COLUMNS
 from papa_analysis.fit.recovery import theta_from
 from papa_analysis.model import integrate_decision
 from papa_analysis.model.params import DecisionParams
-from papa_analysis.simulate import StudyConfig, papa_actor, simulate_study
+from papa_analysis.simulate import Protocol, StudyConfig, papa_actor, simulate_study
 
 SEED = 2019
 JOBS = 2
@@ -147,8 +147,12 @@ def report(title: str, result) -> None:
 
 
 def simulated_pickups(truth: dict[str, float], seed: np.random.SeedSequence) -> pd.DataFrame:
-    """A whole simulated study (10 HHI pairs) whose actors use sigma = truth['sigma']."""
-    config = StudyConfig(papa=papa_actor(decision=DecisionParams(sigma_pickup=truth["sigma"])))
+    """A whole simulated study (10 HHI pairs) whose actors decide once per trial (the
+    likelihood's generative model) with sigma = truth['sigma']."""
+    config = StudyConfig(
+        protocol=Protocol(decision_mode="per-trial"),
+        papa=papa_actor(decision=DecisionParams(sigma_pickup=truth["sigma"])),
+    )
     entropy = int(seed.generate_state(1)[0])
     ds = simulate_study(n_hhi=10, n_deception=0, n_informed=0, seed=entropy, config=config, jobs=1)
     return pickup_decisions(ds)
@@ -158,6 +162,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--replicates", type=int, default=12)
     parser.add_argument("--plot", default=None, help="save the sigma recovery plot here")
+    parser.add_argument(
+        "--whole-study", type=int, default=6, help="replicates of whole simulated studies per sigma"
+    )
     args = parser.parse_args()
     t_start = time.perf_counter()
     t0 = time.perf_counter()
@@ -206,7 +213,7 @@ def main() -> None:
         simulated_pickups,
         [{"sigma": s} for s in (2.0, 2.8, 4.0)],
         decision="pickup",
-        n_replicates=2,
+        n_replicates=args.whole_study,
         fit_options=fast,
         seed=SEED,
         jobs=JOBS,
@@ -217,9 +224,10 @@ def main() -> None:
         full,
     )
     print(
-        "  (the simulated actors re-decide at every 80 Hz update while their hands move; the "
-        "likelihood integrates once per trial from the positions at disc appearance, so its "
-        "sigma is a different, trial-level scale: see docs/fitting.md)"
+        "  (Protocol(decision_mode='per-trial'): each decision integrated once per trial and "
+        "drawn as the likelihood assumes; the paper's continuous agent re-decides at every "
+        "80 Hz update, and fitting its studies gives a larger, trial-level sigma: "
+        "docs/fitting.md)"
     )
     if args.plot:
         import matplotlib

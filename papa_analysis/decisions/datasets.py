@@ -11,8 +11,9 @@ and, for the pass decision, the previous pass decisions.
 Columns ending in ``_A``/``_B`` describe the actor standing on that side in the trial's
 block. The resting-hand location of a side is the geometry's (0.15 m from the actor's edge in
 front of the right shoulder, paper section 2.2.1), the same on every trial. Hand positions at
-disc appearance come from the frames: for each hand, the valid sample nearest to the
-trial's ``appear_time`` within ``max_lag_s``; otherwise the hand's attributes are missing.
+disc appearance come from the frames: for each hand, interpolated linearly between the valid
+samples on either side of the trial's ``appear_time`` within ``max_lag_s`` (the one sample
+there is when only one side has one); otherwise the hand's attributes are missing.
 When the trials carry no logged pick-up events, they are derived from the frames with
 :func:`papa_analysis.events.with_derived_events`.
 """
@@ -411,7 +412,8 @@ def _positions(values: pd.Series, index: pd.Index) -> np.ndarray:
 def _hands_at_appearance(
     frames: pd.DataFrame, table: pd.DataFrame, max_lag_s: float
 ) -> dict[str, tuple[np.ndarray, np.ndarray]]:
-    """Each side's hand ``(x, y)`` at the sample nearest to each row's ``appear_time``."""
+    """Each side's hand ``(x, y)`` at each row's ``appear_time``: interpolated between the
+    samples on either side within ``max_lag_s``, else the one sample there is."""
     _require(frames, ["session_id", "block", "point", "time", "x", "y"], "frames")
     # One integer key per (session, block): merge_asof on strings is several times slower.
     sessions = pd.Index(pd.unique(table["session_id"].astype(str)))
@@ -436,8 +438,24 @@ def _hands_at_appearance(
         right = pd.DataFrame(
             {"key": key[keep], "time": time[keep], "x": x_all[keep], "y": y_all[keep]}
         ).sort_values("time", kind="stable")
-        merged = pd.merge_asof(
-            left, right, on="time", by="key", direction="nearest", tolerance=float(max_lag_s)
-        ).sort_values("row")
-        out[side] = (merged["x"].to_numpy(dtype=float), merged["y"].to_numpy(dtype=float))
+        right = right.assign(t_sample=right["time"])
+        before, after = (
+            pd.merge_asof(
+                left, right, on="time", by="key", direction=d, tolerance=float(max_lag_s)
+            ).sort_values("row")
+            for d in ("backward", "forward")
+        )
+        # Linear interpolation between the samples that bracket the appearance: the logger's
+        # clock is not the model's, and the nearest sample alone can be a frame away.
+        t = before["time"].to_numpy()
+        t0, t1 = before["t_sample"].to_numpy(), after["t_sample"].to_numpy()
+        span = t1 - t0
+        with np.errstate(invalid="ignore", divide="ignore"):
+            u = np.where(span > 0, (t - t0) / span, 0.0)
+        xy = []
+        for c in ("x", "y"):
+            a, b = before[c].to_numpy(dtype=float), after[c].to_numpy(dtype=float)
+            both = np.isfinite(a) & np.isfinite(b)
+            xy.append(np.where(both, a + u * (b - a), np.where(np.isfinite(a), a, b)))
+        out[side] = (xy[0], xy[1])
     return out

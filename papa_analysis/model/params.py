@@ -45,6 +45,7 @@ SOURCES: dict[str, str] = {
         "assumption: makes |alpha_s| exceed the critical value for clearly near or far "
         "targets while the middle ones stay bistable (hysteresis)"
     ),
+    "choice_slope": "assumption: a choice probability of 0.99 at |x| = 0.92 (per-trial mode only)",
     "height_ref_m": (
         "assumption, our reading of 'scaled by each actor's height': delta_p = height / "
         "height_ref_m, so with R the drive measures reach relative to body size (an actor "
@@ -137,6 +138,10 @@ class DecisionParams:
         ``delta_s`` of equation (4): gain of the pass drive.
     height_ref_m : float
         Reference height of the pick-up scaling ``delta_p = height / height_ref_m`` (m).
+    choice_slope : float
+        ``kappa``: in the simulator's per-trial decision mode a choice is drawn with
+        probability ``1 / (1 + exp(-kappa x))`` of the integrated state ``x`` (the likelihood
+        of :mod:`papa_analysis.fit`); unused by the continuous agent.
 
     Examples
     --------
@@ -150,6 +155,7 @@ class DecisionParams:
     sigma_s: float = 1.42
     delta_s: float = 4.0
     height_ref_m: float = 1.70
+    choice_slope: float = 5.0
 
     def __post_init__(self) -> None:
         if not (isinstance(self.n_steps, int) and not isinstance(self.n_steps, bool)):

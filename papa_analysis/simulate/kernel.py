@@ -83,17 +83,19 @@ P_VMAX, P_KV, P_BV, P_KG, P_BG, P_C1, P_C2, P_TOL = 0, 1, 2, 3, 4, 5, 6, 7
 P_REACH, P_DELTA_P, P_SIGMA_P, P_SIGMA_S, P_DELTA_S, P_NSTEPS, P_STEP = 8, 9, 10, 11, 12, 13, 14
 P_ETA_SD, P_ETA_TAU, P_HEAD_DIFF, P_HEAD0_SD, P_VMAX_CV, P_REST_SD = 15, 16, 17, 18, 19, 20
 P_RT, P_RT_SD, P_PAUSE, P_REST_X, P_REST_Y, P_URGENCY = 21, 22, 23, 24, 25, 26
-P_GRASP, P_PASS_SD, P_PASS_DX, P_PASS_DY = 27, 28, 29, 30
-N_PARAM = 31
+P_GRASP, P_PASS_SD, P_PASS_DX, P_PASS_DY, P_KAPPA = 27, 28, 29, 30, 31
+N_PARAM = 32
 # --- task scalars ----------------------------------------------------------------------
 T_CONTACT, T_LIFT_H, T_LIFT_V, T_LIFT_PEAK, T_LIMIT = 0, 1, 2, 3, 4
 T_DT, T_DT_JIT, T_LOG_DT, T_LOG_JIT, T_FIRST, T_MAX_TIME = 5, 6, 7, 8, 9, 10
-N_TASK = 11
+T_MODE = 11  # 0: continuous decisions, 1: one decision per trial (papa_analysis.fit's model)
+N_TASK = 12
 # --- world state -----------------------------------------------------------------------
 W_DX, W_DY, W_OX, W_OY, W_APPEAR, W_NEXT, W_FREE = 0, 1, 2, 3, 4, 5, 6
 N_WORLD = 7
 WI_STATE, WI_HOLDER, WI_TRIAL, WI_RELEASED, WI_FIRST = 0, 1, 2, 3, 4
-N_IWORLD = 5
+WI_CHOSEN, WI_PASS_CHOICE = 5, 6  # per-trial mode: who goes for the disc; pass (1) or carry (0)
+N_IWORLD = 7
 D_ABSENT, D_FREE, D_HELD, D_DONE = 0, 1, 2, 3
 # --- per-trial record ------------------------------------------------------------------
 R_APPEAR, R_PICK_SIDE, R_PICK_T, R_PASSED = 0, 1, 2, 3
@@ -128,6 +130,7 @@ def actor_vector(actor: ActorParams, rest: tuple[float, float]) -> np.ndarray:
     row[P_GRASP] = actor.grasp_pause_s
     row[P_PASS_SD] = n.pass_scatter_m
     row[P_PASS_DX], row[P_PASS_DY] = actor.pass_offset_m
+    row[P_KAPPA] = d.choice_slope
     return row
 
 
@@ -179,6 +182,7 @@ def _decide(
     targets: np.ndarray,
     colors: np.ndarray,
     rng: np.random.Generator,
+    task_mode: float,
 ) -> None:
     """Choose actor ``i``'s goal at time ``t``, integrating its active decision."""
     c = 1 - i
@@ -189,6 +193,7 @@ def _decide(
     n_steps = int(prm[i, P_NSTEPS])
     h = prm[i, P_STEP]
     eta = fs[i, F_ETA]
+    per_trial = task_mode == 1.0
     if holder == i:
         if fs[i, F_ZV] > 0.0 or t < fs[i, F_BUSY]:
             goal = G_HOLD
@@ -198,9 +203,19 @@ def _decide(
             k = colors[wi[WI_TRIAL]]
             d_gs = math.hypot(targets[k, 0] - prm[i, P_REST_X], targets[k, 1] - prm[i, P_REST_Y])
             alpha = pass_drive(d_gs, prm[i, P_REACH], prm[i, P_SIGMA_S], prm[i, P_DELTA_S])
-            x = euler_decision(fs[i, F_XPASS], alpha + eta, n_steps, h)
-            fs[i, F_XPASS] = x
-            goal = G_PASS if x > 0.0 else G_TARGET
+            if per_trial:
+                if wi[WI_PASS_CHOICE] < 0:  # once per trial, noise-free, choice drawn
+                    x = euler_decision(fs[i, F_XPASS], alpha, n_steps, h)
+                    fs[i, F_XPASS] = x
+                    wi[WI_PASS_CHOICE] = 1 if rng.random() < _logistic(prm[i, P_KAPPA] * x) else 0
+                goal = G_PASS if wi[WI_PASS_CHOICE] == 1 else G_TARGET
+            else:
+                x = euler_decision(fs[i, F_XPASS], alpha + eta, n_steps, h)
+                fs[i, F_XPASS] = x
+                goal = G_PASS if x > 0.0 else G_TARGET
+    elif state == D_FREE and ist[i, I_COMMITTED] == 0 and per_trial:
+        if t >= fs[i, F_READY]:
+            goal = G_DISC if wi[WI_CHOSEN] == i else G_REST
     elif state == D_FREE and ist[i, I_COMMITTED] == 0:
         d_i = math.hypot(w[W_DX] - fs[i, F_X], w[W_DY] - fs[i, F_Y])
         d_c = math.hypot(w[W_DX] - fs[c, F_X], w[W_DY] - fs[c, F_Y])
@@ -233,6 +248,34 @@ def _decide(
         fs[i, F_GX], fs[i, F_GY] = targets[k, 0] - w[W_OX], targets[k, 1] - w[W_OY]
     elif goal == G_PASS:
         fs[i, F_GX], fs[i, F_GY] = fs[i, F_PASSX] - w[W_OX], fs[i, F_PASSY] - w[W_OY]
+
+
+@njit(cache=True)
+def _logistic(z: float) -> float:
+    return 1.0 / (1.0 + math.exp(-z)) if z >= 0.0 else math.exp(z) / (1.0 + math.exp(z))
+
+
+@njit(cache=True)
+def _choose_picker(fs: np.ndarray, prm: np.ndarray, w: np.ndarray, rng: np.random.Generator) -> int:
+    """Per-trial mode: both pick-up states integrate once from the hands at the disc's
+    appearance (equations 5-6), and side A goes with probability logistic(kappa x_A)."""
+    for i in range(2):
+        c = 1 - i
+        d_i = math.hypot(w[W_DX] - fs[i, F_X], w[W_DY] - fs[i, F_Y])
+        d_c = math.hypot(w[W_DX] - fs[c, F_X], w[W_DY] - fs[c, F_Y])
+        alpha = pickup_drive(
+            d_i,
+            prm[i, P_REACH],
+            prm[i, P_DELTA_P],
+            d_c,
+            prm[c, P_REACH],
+            prm[c, P_DELTA_P],
+            prm[i, P_SIGMA_P],
+        )
+        fs[i, F_XPICK] = euler_decision(
+            fs[i, F_XPICK], alpha, int(prm[i, P_NSTEPS]), prm[i, P_STEP]
+        )
+    return 0 if rng.random() < _logistic(prm[0, P_KAPPA] * fs[0, F_XPICK]) else 1
 
 
 @njit(cache=True)
@@ -328,7 +371,7 @@ def agent_update(
     move); this function is the unit the benchmark times.
     """
     _perceive(i, dt, fs, prm, rng)
-    _decide(i, t, fs, ist, prm, w, wi, targets, colors, rng)
+    _decide(i, t, fs, ist, prm, w, wi, targets, colors, rng, task[T_MODE])
     _move(i, dt, fs, ist, prm, task, rng)
 
 
@@ -458,6 +501,7 @@ def _interact(
                 trials[row, R_REL_X] = w[W_DX]
                 trials[row, R_REL_Y] = w[W_DY]
             ist[i, I_COMMITTED] = 1
+            wi[WI_CHOSEN] = 1 - i  # per-trial mode: the receiver takes a released disc
             fs[1 - i, F_READY] = t + _delay(1 - i, prm, rng)
     if (wi[WI_STATE] == D_FREE or wi[WI_STATE] == D_HELD) and t - w[W_APPEAR] >= task[T_LIMIT]:
         trials[row, R_OUTCOME] = 1.0
@@ -541,6 +585,9 @@ def run_block(
             trials[row, R_PASSED] = 0.0
             for i in range(2):
                 fs[i, F_READY] = max(fs[i, F_READY], t + _delay(i, prm, rng))
+            wi[WI_CHOSEN] = wi[WI_PASS_CHOICE] = -1
+            if task[T_MODE] == 1.0:
+                wi[WI_CHOSEN] = _choose_picker(fs, prm, w, rng)
             if row == 0:
                 next_log = t
         if t > task[T_MAX_TIME]:
@@ -553,7 +600,7 @@ def run_block(
         dt = task[T_DT] * (1.0 + jit * rng.uniform(-1.0, 1.0)) if jit > 0.0 else task[T_DT]
         for i in range(2):
             _perceive(i, dt, fs, prm, rng)
-            _decide(i, t, fs, ist, prm, w, wi, targets, colors, rng)
+            _decide(i, t, fs, ist, prm, w, wi, targets, colors, rng, task[T_MODE])
         for i in range(2):
             _move(i, dt, fs, ist, prm, task, rng)
         t_old = t

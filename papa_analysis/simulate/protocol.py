@@ -38,6 +38,10 @@ SOURCES: dict[str, str] = {
         "disc appears U(low, high) s after the previous one is placed"
     ),
     "time_limit_s": "assumption: a trial not finished in 20 s is logged as a timeout",
+    "decision_mode": (
+        "paper, section 3.2: the agent integrates its decision at every update "
+        "('continuous'); 'per-trial' is the fit's own generative model, for recovery studies"
+    ),
     "lift_speed_mps": "assumption: vertical hand speed of a release",
     "lift_peak_m": "assumption: the hand lifts this high when it releases a disc",
     "pass_region_size_m": "paper, section 3.2: a 15 cm x 15 cm pass region",
@@ -52,6 +56,14 @@ SOURCES: dict[str, str] = {
         "from pass_offset_min_m to the region size, so points crowd towards the receiver"
     ),
 }
+
+
+#: How actors decide: "continuous" re-integrates the active decision at every model update
+#: from the current hand positions (with the humans' drive noise), as the agent does;
+#: "per-trial" integrates each decision once per trial (the pick-up at the disc's
+#: appearance, the pass at the pick-up) and draws the choice with probability
+#: logistic(choice_slope x), the generative model the fits in papa_analysis.fit assume.
+DECISION_MODES: tuple[str, ...] = ("continuous", "per-trial")
 
 
 @dataclass(frozen=True)
@@ -90,6 +102,9 @@ class Protocol:
         Grid points per axis of the pass-point set.
     pass_offset_min_m : float
         Smallest offset of the geometric spacing (m).
+    decision_mode : {"continuous", "per-trial"}
+        How actors decide (see :data:`DECISION_MODES`); "continuous" is the agent of the
+        paper and the default.
 
     Examples
     --------
@@ -118,6 +133,7 @@ class Protocol:
     pass_region_gap_m: tuple[float, float] = (0.04, 0.03)
     pass_points_per_axis: int = 8
     pass_offset_min_m: float = 0.01
+    decision_mode: str = "continuous"
 
     def __post_init__(self) -> None:
         problems = []
@@ -162,6 +178,12 @@ class Protocol:
             "an integer >= 2",
         )
         need("lift_peak_m", pos(self.lift_peak_m), "a finite number > 0")
+        need(
+            "decision_mode",
+            self.decision_mode in DECISION_MODES,
+            f"one of {list(DECISION_MODES)}",
+            self.decision_mode,
+        )
         gx, gy = self.pass_region_gap_m
         need("pass_region_gap_m", math.isfinite(gx) and math.isfinite(gy), "two finite numbers")
         if pos(self.pass_offset_min_m) and pos(self.pass_region_size_m):

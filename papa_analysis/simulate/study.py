@@ -357,6 +357,7 @@ def simulate_block(
     task[K.T_DT], task[K.T_DT_JIT] = 1.0 / p.update_rate_hz, p.update_jitter
     task[K.T_LOG_DT], task[K.T_LOG_JIT] = 1.0 / p.log_rate_hz, p.log_jitter
     task[K.T_FIRST] = p.first_appear_s
+    task[K.T_MODE] = float(p.decision_mode == "per-trial")
     task[K.T_MAX_TIME] = p.first_appear_s + n * (p.time_limit_s + p.iti_s[1] + 1.0) + 10.0
     cap = math.ceil(task[K.T_MAX_TIME] * p.log_rate_hz / (1.0 - p.log_jitter)) + 16
     log_t = np.empty(cap)
