@@ -182,6 +182,13 @@ def _needs(table: pd.DataFrame, columns: tuple[str, ...]) -> None:
         raise InputError(f"table: missing column(s) {missing}")
 
 
+def _keyed(t: pd.DataFrame) -> dict[str, object]:
+    """The trial keys of a sorted decision table and its block and session unit codes."""
+    keys = t[["session_id", "block", "trial"]].copy()
+    unit_block, unit_session = _units(keys)
+    return {"keys": keys, "unit_block": unit_block, "unit_session": unit_session}
+
+
 def _units(keys: pd.DataFrame) -> tuple[np.ndarray, np.ndarray]:
     session = pd.factorize(keys["session_id"].astype(str))[0]
     block = pd.factorize(
@@ -230,15 +237,11 @@ def pickup_design(table: pd.DataFrame, params: DecisionParams | None = None) -> 
     actors_b = t["actor_B"].astype(str).to_numpy()
     actors = tuple(sorted(set(actors_a) | set(actors_b)))
     index = {a: i for i, a in enumerate(actors)}
-    keys = t[["session_id", "block", "trial"]].copy()
-    unit_block, unit_session = _units(keys)
     return Design(
         decision="pickup",
-        keys=keys,
         y=y,
         start=start,
-        unit_block=unit_block,
-        unit_session=unit_session,
+        **_keyed(t),
         u_a=_column(t, "hand_disc_distance_A") / _column(t, "arm_length_A", positive=True),
         u_b=_column(t, "hand_disc_distance_B") / _column(t, "arm_length_B", positive=True),
         h_a=_column(t, "height_A", positive=True) / params.height_ref_m,
@@ -283,15 +286,11 @@ def pass_design(table: pd.DataFrame) -> Design:
     _column(t, "arm_length_B", positive=True)
     passed = t["passed"].astype("boolean")
     y = np.where(passed.isna(), np.nan, passed.fillna(False).astype(bool).astype(float))
-    keys = t[["session_id", "block", "trial"]].copy()
-    unit_block, unit_session = _units(keys)
     return Design(
         decision="pass",
-        keys=keys,
         y=y,
         start=start,
-        unit_block=unit_block,
-        unit_session=unit_session,
+        **_keyed(t),
         v=_column(t, "holder_rest_target_distance") / holder_reach(t),
         actors=tuple(sorted(set(t["holder_id"].astype(str)))),
     )

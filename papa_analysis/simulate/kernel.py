@@ -185,7 +185,6 @@ def _decide(
     task_mode: float,
 ) -> None:
     """Choose actor ``i``'s goal at time ``t``, integrating its active decision."""
-    c = 1 - i
     old = ist[i, I_GOAL]
     goal = old
     holder = wi[WI_HOLDER]
@@ -217,17 +216,7 @@ def _decide(
         if t >= fs[i, F_READY]:
             goal = G_DISC if wi[WI_CHOSEN] == i else G_REST
     elif state == D_FREE and ist[i, I_COMMITTED] == 0:
-        d_i = math.hypot(w[W_DX] - fs[i, F_X], w[W_DY] - fs[i, F_Y])
-        d_c = math.hypot(w[W_DX] - fs[c, F_X], w[W_DY] - fs[c, F_Y])
-        alpha = pickup_drive(
-            d_i,
-            prm[i, P_REACH],
-            prm[i, P_DELTA_P],
-            d_c,
-            prm[c, P_REACH],
-            prm[c, P_DELTA_P],
-            prm[i, P_SIGMA_P],
-        )
+        alpha = _pickup_alpha(i, fs, prm, w)
         urgency = prm[i, P_URGENCY] * (t - w[W_FREE])
         x = euler_decision(fs[i, F_XPICK], alpha + eta - urgency, n_steps, h)
         fs[i, F_XPICK] = x
@@ -251,6 +240,23 @@ def _decide(
 
 
 @njit(cache=True)
+def _pickup_alpha(i: int, fs: np.ndarray, prm: np.ndarray, w: np.ndarray) -> float:
+    """Actor ``i``'s pick-up drive (equation 6) from both hands' current distances to the disc."""
+    c = 1 - i
+    d_i = math.hypot(w[W_DX] - fs[i, F_X], w[W_DY] - fs[i, F_Y])
+    d_c = math.hypot(w[W_DX] - fs[c, F_X], w[W_DY] - fs[c, F_Y])
+    return pickup_drive(
+        d_i,
+        prm[i, P_REACH],
+        prm[i, P_DELTA_P],
+        d_c,
+        prm[c, P_REACH],
+        prm[c, P_DELTA_P],
+        prm[i, P_SIGMA_P],
+    )
+
+
+@njit(cache=True)
 def _logistic(z: float) -> float:
     return 1.0 / (1.0 + math.exp(-z)) if z >= 0.0 else math.exp(z) / (1.0 + math.exp(z))
 
@@ -260,18 +266,7 @@ def _choose_picker(fs: np.ndarray, prm: np.ndarray, w: np.ndarray, rng: np.rando
     """Per-trial mode: both pick-up states integrate once from the hands at the disc's
     appearance (equations 5-6), and side A goes with probability logistic(kappa x_A)."""
     for i in range(2):
-        c = 1 - i
-        d_i = math.hypot(w[W_DX] - fs[i, F_X], w[W_DY] - fs[i, F_Y])
-        d_c = math.hypot(w[W_DX] - fs[c, F_X], w[W_DY] - fs[c, F_Y])
-        alpha = pickup_drive(
-            d_i,
-            prm[i, P_REACH],
-            prm[i, P_DELTA_P],
-            d_c,
-            prm[c, P_REACH],
-            prm[c, P_DELTA_P],
-            prm[i, P_SIGMA_P],
-        )
+        alpha = _pickup_alpha(i, fs, prm, w)
         fs[i, F_XPICK] = euler_decision(
             fs[i, F_XPICK], alpha, int(prm[i, P_NSTEPS]), prm[i, P_STEP]
         )

@@ -23,21 +23,8 @@ import subprocess
 import sys
 from pathlib import Path
 
-ARFF_DIR = Path("/usr/share/doc/weka/examples")
-WEKA_EXAMPLES = [
-    "iris",
-    "weather.nominal",
-    "weather.numeric",
-    "diabetes",
-    "credit-g",
-    "breast-cancer",
-    "labor",
-    "vote",
-    "glass",
-    "ionosphere",
-    "segment-challenge",
-    "contact-lenses",
-]
+from make_datasets import ARFF_DATASETS, EXAMPLES  # the sibling script (same folder)
+
 GENERATED = ["gen_missing", "gen_ties", "gen_categorical", "gen_precision", "gen_decisions"]
 ARFF_ORDER = ["weather.nominal", "credit-g", "breast-cancer", "vote", "labor", "contact-lenses"]
 EXTRA = [
@@ -53,7 +40,7 @@ EXTRA = [
 
 def cases() -> list[tuple[str, int, float, str]]:
     out = []
-    for name in WEKA_EXAMPLES + GENERATED:
+    for name in ARFF_DATASETS + GENERATED:
         out += [(name, 2, 0.25, "sorted"), (name, 50, 0.25, "sorted")]
     for name in ARFF_ORDER:
         out += [(name, 2, 0.25, "arff"), (name, 50, 0.25, "arff")]
@@ -84,7 +71,7 @@ def main(data: Path, oracle: str) -> None:
         csv_path = data / f"{name}.csv"
         with csv_path.open() as fh:
             class_column = next(csv.reader(fh))[-1]
-        source = ARFF_DIR / f"{name}.arff" if order == "arff" else csv_path
+        source = EXAMPLES / f"{name}.arff" if order == "arff" else csv_path
         cmd = [oracle, str(source), "--class", class_column, "--minobj", str(minobj)]
         cmd += ["--conf", str(conf)]
         nominal = numeric_looking_nominals(data, name)
