@@ -37,6 +37,7 @@
 # %%
 import matplotlib.pyplot as plt
 import numpy as np
+import pandas as pd
 
 from papa_analysis.decisions import (
     C45Classifier,
@@ -50,7 +51,8 @@ from papa_analysis.decisions import (
     pickup_decisions,
     plot_tree,
 )
-from papa_analysis.simulate import Protocol, StudyConfig, simulate_study
+from papa_analysis.model import DecisionParams
+from papa_analysis.simulate import HumanPopulation, Protocol, StudyConfig, simulate_study
 
 SEED = 11
 N_PAIRS = 4
@@ -223,6 +225,25 @@ ax.set_xticks(x, pairs["session_id"])
 ax.set(ylabel="decisions predicted", ylim=(0, 1))
 ax.legend(fontsize=8, loc="lower right")
 plt.show()
+
+# %% [markdown]
+# The height scaling is `delta = (height / 1.70) ** gamma`. The model reads "scaled by each
+# actor's height" as `gamma = 1`; but arms are close to proportional to height, so with
+# `gamma = 1` body size all but cancels from equation (6). The simulated humans judge
+# distance in arm lengths instead (`gamma = 0`, `HumanPopulation().pickup_height_exponent`),
+# which is why their pick-up trees keep height or arm length, as the paper's did. Scoring
+# the same trials with the humans' own rule shows what the model's reading costs here:
+
+# %%
+own_rule = DecisionParams(pickup_height_exponent=HumanPopulation().pickup_height_exponent)
+pd.DataFrame(
+    {
+        "gamma = 1 (the model)": pickup_model.summary.set_index("statistic")["ours"],
+        "gamma = 0 (the simulated humans)": model_prediction(
+            ds, "pickup", params=own_rule
+        ).summary.set_index("statistic")["ours"],
+    }
+).round(3)
 
 # %% [markdown]
 # The model's `sigma` (2.8 here, as in the paper) can also be *estimated* from the data.

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 import warnings
 from pathlib import Path
@@ -11,6 +12,7 @@ from papa_analysis.cli._common import add_command
 from papa_analysis.errors import InputError
 from papa_analysis.fit import FitWarning, fit_pass, fit_pickup
 from papa_analysis.io import load_dataset
+from papa_analysis.model import DecisionParams
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -38,6 +40,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         choices=["height", "exponent", "per-actor"],
         default=None,
         help="pick-up only: delta = height/h_ref (default), (height/h_ref)^gamma, or one per actor",
+    )
+    parser.add_argument(
+        "--height-exponent",
+        type=float,
+        default=None,
+        metavar="GAMMA",
+        help="pick-up only: the fixed gamma of delta = (height/h_ref)^gamma with --delta height "
+        "or per-actor (default 1; simulated humans use 0, docs/simulation.md)",
     )
     parser.add_argument(
         "--bootstrap",
@@ -82,6 +92,15 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(
             "--delta applies to the pick-up decision only (the pass drive has delta_s)"
         )
+    if args.height_exponent is not None:
+        if args.decision == "pass":
+            raise InputError("--height-exponent applies to the pick-up decision only")
+        if args.delta == "exponent":
+            raise InputError("--height-exponent fixes gamma, which --delta exponent fits")
+        if not math.isfinite(args.height_exponent):
+            raise InputError(
+                f"--height-exponent: expected a finite number, got {args.height_exponent}"
+            )
     for path in (args.out, args.predictions):
         if path is not None and not path.parent.exists():
             raise InputError(f"--out: the folder {path.parent} does not exist")
@@ -99,7 +118,9 @@ def run(args: argparse.Namespace) -> int:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", FitWarning)
         if args.decision == "pickup":
-            result = fit_pickup(dataset, delta=args.delta or "height", **options)
+            gamma = 1.0 if args.height_exponent is None else args.height_exponent
+            params = DecisionParams(pickup_height_exponent=gamma)
+            result = fit_pickup(dataset, delta=args.delta or "height", params=params, **options)
         else:
             result = fit_pass(dataset, **options)
     result.table().to_csv(args.out, index=False)

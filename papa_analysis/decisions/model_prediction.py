@@ -3,7 +3,8 @@
 Pick-up (paper, section 3.1): at each trial the drive of the actor on side A is equation (6),
 ``alpha = sigma ((d_A / R_A) delta_A - (d_B / R_B) delta_B)``, from the hands' distances to
 the disc when it appeared, the arm lengths ``R`` and the height scalings
-``delta = height / height_ref`` (:class:`papa_analysis.model.params.DecisionParams`). The
+``delta = (height / height_ref) ** gamma`` (:class:`papa_analysis.model.params.DecisionParams`;
+gamma = 1, delta proportional to height, by default). The
 decision state is integrated by equation (5) for 100 Euler steps of 0.01 *from the state the
 previous trial left* (reset to 0 at the start of a block), as the agent does, and side A is
 predicted to pick up when the state ends positive. Side B's drive is the negative of A's, so
@@ -199,10 +200,20 @@ def _check_table(table: pd.DataFrame, needs: Sequence[str], name: str) -> None:
         raise InputError(f"{name}: missing column(s) {missing}")
 
 
-def _positive(value: Any, name: str) -> float:
+def _is_finite_number(value: Any) -> bool:
     ok = isinstance(value, int | float | np.floating) and not isinstance(value, bool)
-    if not (ok and math.isfinite(value) and value > 0):
+    return ok and math.isfinite(value)
+
+
+def _positive(value: Any, name: str) -> float:
+    if not (_is_finite_number(value) and value > 0):
         raise InputError(f"{name}: expected a finite number > 0, got {value!r}")
+    return float(value)
+
+
+def _finite(value: Any, name: str) -> float:
+    if not _is_finite_number(value):
+        raise InputError(f"{name}: expected a finite number, got {value!r}")
     return float(value)
 
 
@@ -213,6 +224,7 @@ def pickup_drives(
     delta_a: Any = None,
     delta_b: Any = None,
     height_ref_m: float = 1.70,
+    height_exponent: float = 1.0,
 ) -> np.ndarray:
     """Equation (6) for the actor on side A, one value per row of a pick-up table.
 
@@ -223,9 +235,12 @@ def pickup_drives(
     sigma : float
         ``sigma`` of equation (6).
     delta_a, delta_b : array-like, optional
-        Height scalings of the two sides; default ``height / height_ref_m``.
+        Height scalings of the two sides; default
+        ``(height / height_ref_m) ** height_exponent``.
     height_ref_m : float
         Reference height of the default scaling (m).
+    height_exponent : float
+        ``gamma`` of the default scaling (1: proportional to height; 0: no scaling).
 
     Returns
     -------
@@ -247,10 +262,13 @@ def pickup_drives(
     """
     _check_table(table, _PICKUP_NEEDS[4:], "table")
     sigma = _positive(sigma, "sigma")
-    height_ref_m = _positive(height_ref_m, "height_ref_m")
+    scaling = DecisionParams(
+        height_ref_m=_positive(height_ref_m, "height_ref_m"),
+        pickup_height_exponent=_finite(height_exponent, "height_exponent"),
+    )
     col = {c: table[c].to_numpy(dtype=float) for c in _PICKUP_NEEDS[4:]}
-    da = col["height_A"] / height_ref_m if delta_a is None else np.asarray(delta_a, dtype=float)
-    db = col["height_B"] / height_ref_m if delta_b is None else np.asarray(delta_b, dtype=float)
+    da = scaling.pickup_delta(col["height_A"]) if delta_a is None else np.asarray(delta_a, float)
+    db = scaling.pickup_delta(col["height_B"]) if delta_b is None else np.asarray(delta_b, float)
     return pickup_drive(
         col["hand_disc_distance_A"],
         col["arm_length_A"],
@@ -376,7 +394,9 @@ def predict_pickups(
     sigma : float
         ``sigma`` of equation (6) (the paper: 2.8).
     params : DecisionParams, optional
-        Euler steps, step size and the reference height of ``delta = height / height_ref``.
+        Euler steps, step size and the height scaling
+        ``delta = (height / height_ref) ** gamma`` (``height_ref_m``,
+        ``pickup_height_exponent``).
 
     Returns
     -------
@@ -403,7 +423,12 @@ def predict_pickups(
     """
     _check_table(table, _PICKUP_NEEDS, "table")
     params = DecisionParams() if params is None else params
-    alpha = pickup_drives(table, sigma=sigma, height_ref_m=params.height_ref_m)
+    alpha = pickup_drives(
+        table,
+        sigma=sigma,
+        height_ref_m=params.height_ref_m,
+        height_exponent=params.pickup_height_exponent,
+    )
     x = carried_states(table, alpha, PICKUP_SEQUENCE, params)
     known = np.isfinite(alpha)
     predicted = pd.Series(np.where(x > 0, "A", "B"), dtype=object).where(known, None)

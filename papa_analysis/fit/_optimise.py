@@ -96,7 +96,7 @@ def default_theta(model: Parameterisation, design: Design) -> np.ndarray:
 def _actor_height(design: Design, k: int, model: Parameterisation) -> float:
     j = model.free_actors[k]
     heights = np.concatenate([design.h_a[design.ia == j], design.h_b[design.ib == j]])
-    return float(heights[0])
+    return float(heights[0]) ** design.height_exponent
 
 
 def starting_points(

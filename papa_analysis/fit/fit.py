@@ -185,8 +185,10 @@ def fit_pickup(
         participant took part in; the state and choice are side A's, the likelihood is the
         same from either side).
     delta : {"height", "exponent", "per-actor"}
-        ``delta = h / h_ref`` (only sigma free, as the paper); ``delta = (h / h_ref) ** gamma``
-        (gamma free); or one delta per actor, ``reference_actor``'s fixed at ``h / h_ref``.
+        ``delta = (h / h_ref) ** gamma`` with gamma fixed at
+        ``params.pickup_height_exponent`` (1 by default: ``h / h_ref``, only sigma free, as
+        the paper); the same with gamma free; or one delta per actor, ``reference_actor``'s
+        fixed at its height scaling.
     bootstrap : int
         Bootstrap replicates for percentile intervals (0: Wald intervals).
     resample : {"block", "session"}
@@ -205,7 +207,8 @@ def fit_pickup(
     conditions : sequence of str, optional
         With a dataset: the conditions fitted (default all).
     params : DecisionParams, optional
-        Euler steps and step size (100 and 0.01) and the reference height ``h_ref``.
+        Euler steps and step size (100 and 0.01), the reference height ``h_ref`` and the
+        fixed height exponent gamma.
     random_state : int, numpy.random.Generator or None
         Seeds the starting points, the folds and the bootstrap.
     jobs, executor : optional

@@ -104,6 +104,9 @@ class Design:
         Pick-up: reach-normalised hand-to-disc distances ``d / R`` of sides A and B.
     h_a, h_b : numpy.ndarray
         Pick-up: heights over the reference height.
+    height_exponent : float
+        Pick-up: the fixed ``gamma`` of ``delta = (h / h_ref) ** gamma`` where gamma is not
+        free (``DecisionParams.pickup_height_exponent``).
     ia, ib : numpy.ndarray of int
         Pick-up: index into ``actors`` of the actors on sides A and B.
     v : numpy.ndarray
@@ -126,6 +129,7 @@ class Design:
     ib: np.ndarray | None = None
     v: np.ndarray | None = None
     actors: tuple[str, ...] = ()
+    height_exponent: float = 1.0
 
     @property
     def n(self) -> int:
@@ -205,7 +209,8 @@ def pickup_design(table: pd.DataFrame, params: DecisionParams | None = None) -> 
     table : pandas.DataFrame
         From :func:`papa_analysis.decisions.datasets.pickup_decisions`.
     params : DecisionParams, optional
-        Supplies the reference height of ``delta = height / height_ref``.
+        Supplies the height scaling ``delta = (height / height_ref) ** gamma``
+        (``height_ref_m`` and the fixed ``pickup_height_exponent``).
 
     Returns
     -------
@@ -249,6 +254,7 @@ def pickup_design(table: pd.DataFrame, params: DecisionParams | None = None) -> 
         ia=np.array([index[a] for a in actors_a], dtype=np.int64),
         ib=np.array([index[a] for a in actors_b], dtype=np.int64),
         actors=actors,
+        height_exponent=params.pickup_height_exponent,
     )
 
 
@@ -309,8 +315,9 @@ class Parameterisation:
     decision : {"pickup", "pass"}
         Which drive (equation 6 or 4).
     delta : {"height", "exponent", "per-actor"} or None
-        Pick-up only: ``delta = h / h_ref``; ``delta = (h / h_ref) ** gamma``; or one free
-        ``delta`` per actor, the reference actor's fixed at ``h / h_ref``.
+        Pick-up only: ``delta = (h / h_ref) ** gamma`` with the design's fixed gamma
+        (1: ``h / h_ref``); the same with gamma free; or one free ``delta`` per actor, the
+        reference actor's fixed at its height scaling.
     names : tuple of str
         Natural-scale names of the entries of ``theta``.
     log_scale : tuple of bool
@@ -358,7 +365,8 @@ class Parameterisation:
 
     def _deltas(self, th: np.ndarray, design: Design) -> tuple[np.ndarray, np.ndarray]:
         if self.delta == "height":
-            return design.h_a[None, :], design.h_b[None, :]
+            gamma = design.height_exponent
+            return design.h_a[None, :] ** gamma, design.h_b[None, :] ** gamma
         if self.delta == "exponent":
             gamma = th[:, 1:2]
             return design.h_a[None, :] ** gamma, design.h_b[None, :] ** gamma
@@ -408,8 +416,8 @@ def parameterisation(
     delta : {"height", "exponent", "per-actor"}, optional
         Pick-up only (ignored for the pass).
     reference_actor : str, optional
-        Per-actor mode: the actor whose delta is fixed at ``h / h_ref`` (default the first
-        actor in sorted order).
+        Per-actor mode: the actor whose delta is fixed at its height scaling (default the
+        first actor in sorted order).
 
     Returns
     -------
@@ -451,7 +459,8 @@ def parameterisation(
     heights = np.concatenate([design.h_a[design.ia == ref], design.h_b[design.ib == ref]])
     free = tuple(j for j in range(len(actors)) if j != ref)
     spec += [(f"delta[{actors[j]}]", True, LOG_DELTA_BOUNDS) for j in free]
-    return _build(design.decision, delta, [*spec, kappa], free, ref, float(heights[0]))
+    reference_delta = float(heights[0]) ** design.height_exponent
+    return _build(design.decision, delta, [*spec, kappa], free, ref, reference_delta)
 
 
 def _build(

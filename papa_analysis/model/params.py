@@ -47,10 +47,12 @@ SOURCES: dict[str, str] = {
     ),
     "choice_slope": "assumption: a choice probability of 0.99 at |x| = 0.92 (per-trial mode only)",
     "height_ref_m": (
-        "assumption, our reading of 'scaled by each actor's height': delta_p = height / "
-        "height_ref_m, so with R the drive measures reach relative to body size (an actor "
-        "with long arms for their height picks up more); 1.70 m is the mean height of the "
-        "simulated population"
+        "assumption: 1.70 m, the mean height of the simulated population and PAPA's height, "
+        "so PAPA's delta_p is 1"
+    ),
+    "pickup_height_exponent": (
+        "our reading of 'scaled by each actor's height' (paper, section 3.1): delta_p = "
+        "(height / height_ref_m) ** gamma with gamma = 1, delta proportional to height"
     ),
 }
 
@@ -137,7 +139,11 @@ class DecisionParams:
     delta_s : float
         ``delta_s`` of equation (4): gain of the pass drive.
     height_ref_m : float
-        Reference height of the pick-up scaling ``delta_p = height / height_ref_m`` (m).
+        Reference height of the pick-up scaling ``delta_p`` (m).
+    pickup_height_exponent : float
+        ``gamma`` of the pick-up scaling ``delta_p = (height / height_ref_m) ** gamma``: 1
+        (the paper's reading) makes ``delta_p`` proportional to height; 0 removes the
+        height scaling, leaving distance in units of reach. Any finite number.
     choice_slope : float
         ``kappa``: in the simulator's per-trial decision mode a choice is drawn with
         probability ``1 / (1 + exp(-kappa x))`` of the integrated state ``x`` (the likelihood
@@ -155,16 +161,34 @@ class DecisionParams:
     sigma_s: float = 1.42
     delta_s: float = 4.0
     height_ref_m: float = 1.70
+    pickup_height_exponent: float = 1.0
     choice_slope: float = 5.0
 
     def __post_init__(self) -> None:
         if not (isinstance(self.n_steps, int) and not isinstance(self.n_steps, bool)):
             raise InputError(f"DecisionParams: n_steps must be an integer, got {self.n_steps!r}")
-        _check_positive("DecisionParams", asdict(self))
+        gamma = self.pickup_height_exponent
+        if not (isinstance(gamma, int | float) and not isinstance(gamma, bool)) or not (
+            math.isfinite(gamma)
+        ):
+            raise InputError(
+                f"DecisionParams: pickup_height_exponent must be a finite number, got {gamma!r}"
+            )
+        scales = asdict(self)
+        del scales["pickup_height_exponent"]
+        _check_positive("DecisionParams", scales)
 
-    def pickup_delta(self, height_m: float) -> float:
-        """The height scaling ``delta_p`` of equation (6) for an actor of ``height_m``."""
-        return height_m / self.height_ref_m
+    def pickup_delta(self, height_m: Any) -> Any:
+        """The height scaling ``delta_p`` of equation (6) for actors of ``height_m``.
+
+        Examples
+        --------
+        >>> DecisionParams().pickup_delta(1.87)
+        1.1
+        >>> DecisionParams(pickup_height_exponent=0).pickup_delta(1.87)
+        1.0
+        """
+        return (height_m / self.height_ref_m) ** self.pickup_height_exponent
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready dictionary of the parameters."""

@@ -45,6 +45,13 @@ SOURCES: dict[str, str] = {
     ),
     "sigma_s_sd": "assumption: per-participant pass rates spread like the paper's (SD 18 %)",
     "delta_s_cv": "assumption: between-person spread of the pass-decision gain, 20 %",
+    "pickup_height_exponent": (
+        "calibrated: simulated humans judge a disc's distance in arm lengths only (gamma = 0 "
+        "in delta_p = (h / h_ref) ** gamma). With the model's gamma = 1 and arms proportional "
+        "to height, body size cancels from equation (6) and the pick-up tree of a simulated "
+        "study never uses it, whereas the paper's tree (section 2.2.1) keeps height and arm "
+        "length; gamma = 0 keeps the HHI division of labour near its gamma = 1 value"
+    ),
     "reaction_delay_s": "assumption: choice-reaction times of young adults, about 0.35 s",
     "contact_pause_s": (
         "assumption: the hand pauses on placing a disc (aiming a hand-held sensor at a "
@@ -316,6 +323,9 @@ class HumanPopulation:
         Mean offset and between-person SD of a human's ``sigma_s`` relative to PAPA's.
     delta_s_cv : float
         Between-person CV of ``delta_s``.
+    pickup_height_exponent : float
+        Every human's ``gamma`` of the pick-up scaling ``delta_p = (h / h_ref) ** gamma``
+        (PAPA keeps its own, 1 by default: the model's reading of equation 6).
     reaction_delay_s : tuple of float
         Mean and between-person SD of the individual mean reaction delay (s).
     contact_pause_s, grasp_pause_s : float
@@ -346,6 +356,7 @@ class HumanPopulation:
     sigma_s_offset: float = 0.07
     sigma_s_sd: float = 0.04
     delta_s_cv: float = 0.20
+    pickup_height_exponent: float = 0.0
     reaction_delay_s: tuple[float, float] = (0.35, 0.05)
     contact_pause_s: float = 0.55
     grasp_pause_s: float = 0.05
@@ -390,6 +401,8 @@ class HumanPopulation:
             mean, sd = getattr(self, name)
             ok = _finite(mean) and mean > 0 and _finite(sd) and sd >= 0
             checks[name] = ((mean, sd), ok, "(mean > 0, sd >= 0)")
+        gamma = self.pickup_height_exponent
+        checks["pickup_height_exponent"] = (gamma, _finite(gamma), "a finite number")
         low, high = self.age_years
         ok = isinstance(low, int) and isinstance(high, int) and 0 <= low <= high
         checks["age_years"] = ((low, high), ok, "(low, high) integers with 0 <= low <= high")
@@ -433,6 +446,7 @@ class HumanPopulation:
                 d.sigma_s + self.sigma_s_offset + sigma_s_shift + rng.normal(0.0, self.sigma_s_sd),
             ),
             delta_s=d.delta_s * _lognormal(rng, self.delta_s_cv),
+            pickup_height_exponent=self.pickup_height_exponent,
         )
         rt_mean, rt_sd = self.reaction_delay_s
         return ActorParams(

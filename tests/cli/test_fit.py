@@ -150,3 +150,32 @@ def test_errors_are_one_clear_line(study, tmp_path, capsys):
         == 1
     )
     assert "no trial left" in capsys.readouterr().err
+
+
+def test_height_exponent_is_passed_to_the_fit(study, tmp_path):
+    def sigma(*extra):
+        out = tmp_path / f"h{len(extra)}.csv"
+        args = ["fit", str(study), "--decision", "pickup", "--cv-folds", "0", "--no-progress"]
+        assert main([*args, *extra, "--out", str(out)]) == 0
+        table = pd.read_csv(out).set_index("parameter")
+        return table.loc["sigma", "estimate"], table.loc["sigma", "log_likelihood"]
+
+    literal, flat = sigma(), sigma("--height-exponent", "0")
+    assert literal != flat  # gamma changes the drives, so the maximum moves
+    assert sigma("--height-exponent", "1") == literal
+
+
+@pytest.mark.parametrize(
+    ("extra", "message"),
+    [
+        (["--decision", "pass", "--height-exponent", "0"], "applies to the pick-up decision only"),
+        (
+            ["--decision", "pickup", "--delta", "exponent", "--height-exponent", "0"],
+            "fixes gamma, which --delta exponent fits",
+        ),
+        (["--decision", "pickup", "--height-exponent", "nan"], "expected a finite number, got nan"),
+    ],
+)
+def test_height_exponent_errors(study, tmp_path, capsys, extra, message):
+    assert main(["fit", str(study), *extra, "--out", str(tmp_path / "x.csv")]) == 1
+    assert message in capsys.readouterr().err

@@ -58,6 +58,20 @@ def test_pickup_tree_uses_hand_distances():
     assert len(result.steps) + len(kept) == len(candidate_attributes("pickup"))
 
 
+def test_default_study_pickup_tree_keeps_body_size():
+    # Issue 5's acceptance: on the default simulated study (the HHI pairs of seed 2019, as
+    # `make report` simulates them) the pick-up tree keeps the hand distances and body size,
+    # as the paper's does (section 2.2.1). With the model's delta proportional to height for
+    # the humans too, body size cancels from equation (6) and this failed.
+    study = simulate_study(n_hhi=10, n_deception=0, n_informed=0, seed=2019, jobs=1)
+    result = decision_tree_analysis(study, "pickup", random_state=2019)
+    kept = set(result.attributes["attribute"])
+    assert {"hand_disc_distance_A", "hand_disc_distance_B"} <= kept
+    assert kept & _BODY
+    assert result.n == 3000
+    assert 0.78 < result.accuracy < 0.90  # paper 86 %
+
+
 def test_pass_tree_uses_the_rest_to_target_distance():
     result = decision_tree_analysis(_study(), "pass")
     assert "holder_rest_target_distance" in set(result.attributes["attribute"])

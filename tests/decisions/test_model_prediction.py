@@ -132,6 +132,16 @@ def test_pickup_drive_is_equation_6():
     )
     with pytest.raises(InputError, match="sigma"):
         pickup_drives(t, sigma=-1)
+    # gamma = 0: distances in arm lengths only, no height scaling
+    assert pickup_drives(t, height_exponent=0)[0] == pytest.approx(2.8 * (0.4 / 0.60 - 0.9 / 0.55))
+    with pytest.raises(InputError, match="height_exponent: expected a finite number, got nan"):
+        pickup_drives(t, height_exponent=float("nan"))
+
+
+def test_predict_pickups_reads_the_height_exponent():
+    t = _pickup_table()
+    flat = predict_pickups(t, params=DecisionParams(pickup_height_exponent=0))
+    assert flat["alpha"].to_numpy() == pytest.approx(pickup_drives(t, height_exponent=0))
 
 
 def test_predict_pickups_carries_the_state_per_block():

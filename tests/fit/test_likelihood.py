@@ -166,6 +166,20 @@ def test_design_checks():
     assert ref.h_a == pytest.approx(table["height_A"].to_numpy())
 
 
+def test_fixed_height_exponent_of_the_height_mode():
+    table = synthetic_decisions("pickup", PICKUP, n_sessions=1, n_trials=5)
+    theta = np.array([math.log(2.0), 0.0])  # log sigma, log kappa
+    literal = pickup_design(table)
+    flat = pickup_design(table, DecisionParams(pickup_height_exponent=0))
+    assert flat.height_exponent == 0
+    alpha = parameterisation(flat, "height").alpha(theta, flat)
+    assert alpha == pytest.approx(2.0 * (flat.u_a - flat.u_b))
+    alpha = parameterisation(literal, "height").alpha(theta, literal)
+    assert alpha == pytest.approx(2.0 * (literal.h_a * literal.u_a - literal.h_b * literal.u_b))
+    # per-actor mode: the reference actor's delta follows the same fixed exponent
+    assert parameterisation(flat, "per-actor").reference_delta == 1.0
+
+
 def test_not_identifiable():
     passes = synthetic_decisions("pass", PASS, n_sessions=1, n_trials=20)
     with pytest.raises(NotIdentifiableError, match="none of its 40 picked-up discs was passed"):

@@ -39,6 +39,10 @@ def test_humans_vary_around_papa_as_documented():
     sigma = np.array([p.decision.sigma_s for p in people])
     assert sigma.mean() == pytest.approx(papa.decision.sigma_s + 0.06, abs=0.01)
     assert all(p.kind == "human" and p.noise.drive_noise_sd > 0 for p in people)
+    # humans judge a disc's distance in arm lengths; PAPA keeps the model's delta ~ height
+    assert {p.decision.pickup_height_exponent for p in people} == {0.0}
+    assert papa.decision.pickup_height_exponent == 1.0
+    assert {p.pickup_delta for p in people} == {1.0}
 
 
 def test_condition_shift_moves_the_pass_threshold():
@@ -73,6 +77,10 @@ def test_sources_cover_the_population():
         (lambda: HumanPopulation(p_female=1.5), r"p_female must be a probability in \[0, 1\]"),
         (lambda: HumanPopulation(height_male_m=(-1.0, 0.1)), "height_male_m must be"),
         (lambda: HumanPopulation(age_years=(30, 20)), "age_years must be"),
+        (
+            lambda: HumanPopulation(pickup_height_exponent=float("nan")),
+            "pickup_height_exponent must be a finite number",
+        ),
     ],
 )
 def test_bad_actor_parameters(build, match):

@@ -10,15 +10,28 @@ from papa_analysis.decisions.analysis import PAPER_RESULTS
 from papa_analysis.errors import NotIdentifiableError
 from papa_analysis.fit import fit_pass, fit_pickup
 from papa_analysis.io.dataset import Dataset
+from papa_analysis.model import DecisionParams
 from papa_analysis.report.document import Code, Comparison, Figure, Section, Table, Text
 from papa_analysis.report.runner import Context, Stage
 from papa_analysis.report.sections._common import sessions_of, verdict
 
-#: Attributes whose use by the final tree matches the paper's description of each tree.
-PAPER_ATTRIBUTES = {
-    "pickup": ("hand_disc_distance",),
-    "pass": ("rest_target_distance",),
+#: What the paper's final tree of each decision holds: for every group, the final tree must
+#: keep at least one attribute whose name contains one of the group's stems (body size:
+#: height, arm length and waist height all scale with stature).
+PAPER_ATTRIBUTES: dict[str, tuple[tuple[str, tuple[str, ...]], ...]] = {
+    "pickup": (
+        ("a hand-to-disc distance", ("hand_disc_distance",)),
+        ("a body-size attribute", ("height", "arm_length")),
+    ),
+    "pass": (("a resting-hand-to-target distance", ("rest_target_distance",)),),
 }
+
+
+def paper_pattern_kept(decision: str, attributes: set[str]) -> tuple[bool, str]:
+    """Whether a final tree's attributes hold the paper's pattern, and the rule as text."""
+    groups = PAPER_ATTRIBUTES[decision]
+    kept = all(any(stem in a for a in attributes for stem in stems) for _, stems in groups)
+    return kept, "same when the tree keeps " + " and ".join(name for name, _ in groups)
 
 
 def build_trees(dataset: Dataset, ctx: Context, section: Section) -> None:
@@ -55,17 +68,27 @@ def build_trees(dataset: Dataset, ctx: Context, section: Section) -> None:
             Table(f"tree_{decision}_elimination", result.steps, "Each elimination step."),
         )
         used = set(result.attributes["attribute"])
-        wanted = PAPER_ATTRIBUTES[decision]
+        kept, rule = paper_pattern_kept(decision, used)
         section.comparisons.append(
             Comparison(
                 f"{decision} tree: attributes kept and CV accuracy",
                 "Section 2.2.1",
                 f"{paper['attributes']}; {100 * paper['accuracy']:.0f} %",
                 f"{', '.join(sorted(used)) or '(none)'}; {100 * result.accuracy:.1f} %",
-                verdict(any(w in a for a in used for w in wanted)),
-                f"same when the tree keeps a {' or '.join(wanted)} attribute",
+                verdict(kept),
+                rule,
             )
         )
+
+
+def simulated_humans_height_exponent(dataset: Dataset) -> float | None:
+    """The simulated humans' ``pickup_height_exponent`` from a simulated dataset's
+    provenance (None for recorded data or a provenance without it)."""
+    if not dataset.meta.simulated:
+        return None
+    population = dataset.meta.provenance.get("config", {}).get("population", {})
+    value = population.get("pickup_height_exponent") if isinstance(population, dict) else None
+    return float(value) if isinstance(value, int | float) else None
 
 
 def build_model(dataset: Dataset, ctx: Context, section: Section) -> None:
@@ -83,6 +106,26 @@ def build_model(dataset: Dataset, ctx: Context, section: Section) -> None:
         Table("model_prediction_pairs", pred.pairs, "Accuracy per HHI pair."),
         Table("model_prediction_summary", pred.summary, "Ours beside the paper's."),
     )
+    humans_gamma = simulated_humans_height_exponent(dataset)
+    model_gamma = DecisionParams().pickup_height_exponent
+    if humans_gamma is not None and humans_gamma != model_gamma:
+        own = model_prediction(
+            dataset, "pickup", params=DecisionParams(pickup_height_exponent=humans_gamma)
+        )
+        own_mean = float(own.summary.set_index("statistic").loc["mean", "ours"])
+        section.add(
+            Text(
+                f"The simulated humans weigh a disc's distance by (height / 1.70) ** "
+                f"{humans_gamma:g}, the model by (height / 1.70) ** {model_gamma:g} "
+                "(docs/simulation.md, body size in the pick-up decision); scored with the "
+                f"humans' own rule the model predicts {100 * own_mean:.1f} % per pair."
+            ),
+            Table(
+                "model_prediction_summary_humans_rule",
+                own.summary,
+                "The same prediction with the simulated humans' height exponent.",
+            ),
+        )
     section.comparisons.append(
         Comparison(
             "pick-up decisions predicted by the model per pair (sigma = 2.8)",
