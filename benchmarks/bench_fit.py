@@ -47,7 +47,13 @@ from papa_analysis.fit.likelihood import PASS_COLUMNS, PICKUP_COLUMNS
 from papa_analysis.fit.recovery import theta_from
 from papa_analysis.model import integrate_decision
 from papa_analysis.model.params import DecisionParams
-from papa_analysis.simulate import Protocol, StudyConfig, papa_actor, simulate_study
+from papa_analysis.simulate import (
+    HumanPopulation,
+    Protocol,
+    StudyConfig,
+    papa_actor,
+    simulate_study,
+)
 
 SEED = 2019
 JOBS = 2
@@ -209,12 +215,14 @@ def main() -> None:
     report(f"pass recovery on the HHI covariates ({time.perf_counter() - t0:.0f} s)", pas)
 
     t0 = time.perf_counter()
+    # the simulated humans' own height exponent, so the fit is the generating model
+    humans = DecisionParams(pickup_height_exponent=HumanPopulation().pickup_height_exponent)
     full = parameter_recovery(
         simulated_pickups,
         [{"sigma": s} for s in (2.0, 2.8, 4.0)],
         decision="pickup",
         n_replicates=args.whole_study,
-        fit_options=fast,
+        fit_options={**fast, "params": humans},
         seed=SEED,
         jobs=JOBS,
     )
