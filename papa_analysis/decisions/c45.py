@@ -10,7 +10,6 @@ tree Weka 3.6 prints for the same data.
 
 from __future__ import annotations
 
-import numbers
 import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -33,6 +32,7 @@ from papa_analysis.decisions._prune import Pruner
 from papa_analysis.decisions._split import SplitContext
 from papa_analysis.decisions._tree import accumulate_probabilities, grow
 from papa_analysis.errors import InputError
+from papa_analysis.scalars import is_finite_number, is_integer
 
 # Tree walks recurse once per level; a chain-like tree on many rows can be deep.
 _RECURSION_LIMIT = 20_000
@@ -135,9 +135,9 @@ class C45Classifier(ClassifierMixin, BaseEstimator):
 
     def _check_params(self) -> tuple[float, int]:
         cf, m = self.confidence_factor, self.min_num_obj
-        if isinstance(m, bool) or not isinstance(m, numbers.Integral) or m < 1:
+        if not (is_integer(m) and m >= 1):
             raise InputError(f"min_num_obj: must be an integer >= 1, got {m!r}")
-        if isinstance(cf, bool) or not isinstance(cf, numbers.Real) or not 0 < cf <= 0.5:
+        if not (is_finite_number(cf) and 0 < cf <= 0.5):
             raise InputError(f"confidence_factor: must be a number in (0, 0.5], got {cf!r}")
         return float(np.float32(cf)), int(m)
 

@@ -11,7 +11,6 @@ not the mean of the fold accuracies.
 from __future__ import annotations
 
 import contextlib
-import numbers
 from dataclasses import dataclass
 from functools import partial
 from typing import Any
@@ -22,6 +21,7 @@ from sklearn.base import clone
 
 from papa_analysis.errors import InputError
 from papa_analysis.parallel import parallel_map
+from papa_analysis.scalars import is_integer
 
 _MULTIPLIER = 0x5DEECE66D
 _MASK = (1 << 48) - 1
@@ -248,7 +248,7 @@ def cross_validate_weka(
     (39, 40, [8, 8, 8, 8, 8])
     """
     n_rows = len(X)
-    if isinstance(n_folds, bool) or not isinstance(n_folds, numbers.Integral):
+    if not is_integer(n_folds):
         raise InputError(f"n_folds: must be an integer, got {n_folds!r}")
     if not 2 <= n_folds <= n_rows:
         raise InputError(
@@ -259,12 +259,7 @@ def cross_validate_weka(
     if y is None or len(y) != n_rows:
         got = "None" if y is None else f"{len(y)} labels"
         raise InputError(f"y: got {got} but X has {n_rows} rows; they must match")
-    if isinstance(random_state, np.random.Generator):
-        seed = int(random_state.integers(2**31))
-    elif isinstance(random_state, numbers.Integral) and not isinstance(random_state, bool):
-        seed = int(random_state)
-    else:
-        raise InputError(f"random_state: must be an int or a numpy Generator, got {random_state!r}")
+    seed = weka_seed(random_state)
     X, labels = _header_like(X, y)
     if labels.isna().any():
         bad = np.flatnonzero(labels.isna().to_numpy())[:5].tolist()
@@ -300,3 +295,22 @@ def cross_validate_weka(
     )
     n_correct = int(correct.sum())
     return CVResult(n_correct / n_rows, n_correct, n_rows, table, predictions)
+
+
+def weka_seed(random_state: Any) -> int:
+    """The integer seed of Weka's fold shuffle from an int or a numpy Generator.
+
+    Examples
+    --------
+    >>> weka_seed(7)
+    7
+    >>> weka_seed(True)
+    Traceback (most recent call last):
+    ...
+    papa_analysis.errors.InputError: random_state: must be an int or a numpy Generator, got True
+    """
+    if isinstance(random_state, np.random.Generator):
+        return int(random_state.integers(2**31))
+    if is_integer(random_state):
+        return int(random_state)
+    raise InputError(f"random_state: must be an int or a numpy Generator, got {random_state!r}")

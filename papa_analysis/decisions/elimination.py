@@ -17,7 +17,6 @@ the same folds (Weka's, from ``random_state``), so accuracies are comparable.
 
 from __future__ import annotations
 
-import numbers
 from dataclasses import dataclass
 from functools import partial
 from typing import Any
@@ -27,9 +26,10 @@ import pandas as pd
 
 from papa_analysis.decisions._split import max_index
 from papa_analysis.decisions.c45 import C45Classifier
-from papa_analysis.decisions.crossval import CVResult, cross_validate_weka, weka_folds
+from papa_analysis.decisions.crossval import CVResult, cross_validate_weka, weka_folds, weka_seed
 from papa_analysis.errors import InputError
 from papa_analysis.parallel import parallel_map
+from papa_analysis.scalars import is_finite_number, is_integer
 
 _UNUSED = "not used by the tree"
 _SMALL_CHANGE = "removal changes CV accuracy by less than the threshold"
@@ -124,24 +124,11 @@ def _check(
     duplicated = sorted({n for n in names if names.count(n) > 1})
     if duplicated:
         raise InputError(f"X: column names must be unique, repeated: {duplicated}")
-    if (
-        isinstance(threshold, bool)
-        or not isinstance(threshold, numbers.Real)
-        or not 0 <= threshold <= 1
-    ):
+    if not is_finite_number(threshold) or not 0 <= threshold <= 1:
         raise InputError(f"threshold: must be a proportion in [0, 1], got {threshold!r}")
-    if (
-        isinstance(min_features, bool)
-        or not isinstance(min_features, numbers.Integral)
-        or min_features < 0
-    ):
+    if not is_integer(min_features) or min_features < 0:
         raise InputError(f"min_features: must be an integer >= 0, got {min_features!r}")
-    if isinstance(random_state, np.random.Generator):
-        seed = int(random_state.integers(2**31))
-    elif isinstance(random_state, numbers.Integral) and not isinstance(random_state, bool):
-        seed = int(random_state)
-    else:
-        raise InputError(f"random_state: must be an int or a numpy Generator, got {random_state!r}")
+    seed = weka_seed(random_state)
     return X.set_axis(names, axis=1), seed
 
 

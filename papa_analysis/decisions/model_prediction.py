@@ -39,6 +39,7 @@ from papa_analysis.decisions.datasets import pass_decisions, pickup_decisions
 from papa_analysis.errors import InputError
 from papa_analysis.model.equations import decision_rate, pass_drive, pickup_drive
 from papa_analysis.model.params import DecisionParams
+from papa_analysis.scalars import is_finite_number, is_integer
 
 #: The paper's validation of equation (6) on the HHI pairs (section 3.1): mean, SD, min and
 #: max of the per-pair proportion of pick-up decisions predicted correctly.
@@ -156,9 +157,9 @@ def integrate_sequences(
         )
     if np.isinf(a2).any():
         raise InputError("integrate_sequences: alpha must be finite or NaN (unknown), got inf")
-    if isinstance(n_steps, bool) or not isinstance(n_steps, int | np.integer) or n_steps < 1:
+    if not (is_integer(n_steps) and n_steps >= 1):
         raise InputError(f"integrate_sequences: n_steps must be an integer >= 1, got {n_steps!r}")
-    if not (isinstance(step, int | float) and math.isfinite(step) and step > 0):
+    if not (is_finite_number(step) and step > 0):
         raise InputError(f"integrate_sequences: step must be a finite number > 0, got {step!r}")
     x, dp, da = _integrate(np.ascontiguousarray(a2), s, int(n_steps), float(step))
     if one:
@@ -200,19 +201,14 @@ def _check_table(table: pd.DataFrame, needs: Sequence[str], name: str) -> None:
         raise InputError(f"{name}: missing column(s) {missing}")
 
 
-def _is_finite_number(value: Any) -> bool:
-    ok = isinstance(value, int | float | np.floating) and not isinstance(value, bool)
-    return ok and math.isfinite(value)
-
-
 def _positive(value: Any, name: str) -> float:
-    if not (_is_finite_number(value) and value > 0):
+    if not (is_finite_number(value) and value > 0):
         raise InputError(f"{name}: expected a finite number > 0, got {value!r}")
     return float(value)
 
 
 def _finite(value: Any, name: str) -> float:
-    if not _is_finite_number(value):
+    if not is_finite_number(value):
         raise InputError(f"{name}: expected a finite number, got {value!r}")
     return float(value)
 

@@ -30,6 +30,7 @@ from papa_analysis.fit._optimise import maximise
 from papa_analysis.fit.likelihood import Design, Parameterisation, check_identifiable
 from papa_analysis.model.params import DecisionParams
 from papa_analysis.parallel import parallel_map, spawn_seeds
+from papa_analysis.scalars import is_integer
 
 Unit = Literal["block", "session"]
 #: Replicates are sent to the workers in at most this many chunks (one progress step each).
@@ -143,7 +144,7 @@ def bootstrap_estimates(
         If ``n_boot`` is not a positive integer, ``unit`` is unknown, or the design has a
         single unit (nothing to resample).
     """
-    if isinstance(n_boot, bool) or not isinstance(n_boot, int | np.integer) or n_boot < 1:
+    if not (is_integer(n_boot) and n_boot >= 1):
         raise InputError(f"bootstrap: expected an integer >= 1 replicates, got {n_boot!r}")
     codes = _unit_codes(design, unit)
     if int(codes.max()) + 1 < 2:

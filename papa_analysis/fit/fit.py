@@ -16,7 +16,6 @@ data that cannot determine the drive at all raise
 from __future__ import annotations
 
 import math
-import numbers
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -45,6 +44,7 @@ from papa_analysis.fit.likelihood import (
 )
 from papa_analysis.model.params import DecisionParams
 from papa_analysis.parallel import spawn_seeds
+from papa_analysis.scalars import is_finite_number, is_integer
 
 By = Literal["pooled", "pair", "participant"]
 BY_OPTIONS: tuple[str, ...] = ("pooled", "pair", "participant")
@@ -352,7 +352,7 @@ def fit_pass(
 
 
 def _check_int(value: Any, name: str, minimum: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < minimum:
+    if not (is_integer(value) and value >= minimum):
         raise InputError(f"{name}: expected an integer >= {minimum}, got {value!r}")
     return int(value)
 
@@ -360,11 +360,7 @@ def _check_int(value: Any, name: str, minimum: int) -> int:
 def _root_seed(random_state: Any) -> np.random.SeedSequence:
     if isinstance(random_state, np.random.Generator):
         return np.random.SeedSequence(int(random_state.integers(2**63)))
-    if random_state is None or (
-        isinstance(random_state, numbers.Integral)
-        and not isinstance(random_state, bool)
-        and random_state >= 0
-    ):
+    if random_state is None or (is_integer(random_state) and random_state >= 0):
         return np.random.SeedSequence(random_state)
     raise InputError(
         "random_state: expected a non-negative int, a numpy Generator or None, got "
@@ -406,9 +402,7 @@ def _fit(
         raise InputError(f"by: expected one of {list(BY_OPTIONS)}, got {by!r}")
     if resample not in RESAMPLE_OPTIONS:
         raise InputError(f"resample: expected one of {list(RESAMPLE_OPTIONS)}, got {resample!r}")
-    if not (
-        isinstance(ci_level, float | int) and not isinstance(ci_level, bool) and 0 < ci_level < 1
-    ):
+    if not (is_finite_number(ci_level) and 0 < ci_level < 1):
         raise InputError(f"ci_level: expected a number in (0, 1), got {ci_level!r}")
     bootstrap = _check_int(bootstrap, "bootstrap", 0)
     cv_folds = _check_int(cv_folds, "cv_folds", 0)

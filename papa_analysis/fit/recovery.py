@@ -35,6 +35,7 @@ from papa_analysis.fit.likelihood import (
 from papa_analysis.geometry import TARGET_COLORS, TaskGeometry
 from papa_analysis.model.params import DecisionParams
 from papa_analysis.parallel import parallel_map, spawn_seeds
+from papa_analysis.scalars import is_integer
 
 
 def theta_from(truth: Mapping[str, float], model: Parameterisation) -> np.ndarray:
@@ -203,7 +204,7 @@ def synthetic_decisions(
     (300, ['A', 'B'])
     """
     for name, value in (("n_sessions", n_sessions), ("n_blocks", n_blocks), ("n_trials", n_trials)):
-        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+        if not (is_integer(value) and value >= 1):
             raise InputError(f"{name}: expected an integer >= 1, got {value!r}")
     if decision not in ("pickup", "pass"):
         raise InputError(f"decision: expected 'pickup' or 'pass', got {decision!r}")
@@ -443,7 +444,7 @@ def parameter_recovery(
     ).reset_index(drop=True)
     if truth_table.empty or truth_table.shape[1] == 0:
         raise InputError("truths: expected at least one parameter set")
-    if isinstance(n_replicates, bool) or not isinstance(n_replicates, int) or n_replicates < 1:
+    if not (is_integer(n_replicates) and n_replicates >= 1):
         raise InputError(f"n_replicates: expected an integer >= 1, got {n_replicates!r}")
     options = dict(fit_options or {})
     if options.get("by", "pooled") != "pooled":

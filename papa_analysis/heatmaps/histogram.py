@@ -19,6 +19,7 @@ import pandas as pd
 
 from papa_analysis.errors import InputError
 from papa_analysis.geometry import TaskGeometry
+from papa_analysis.scalars import is_integer
 
 #: The paper's grids, ``(nx along x / length, ny along y / width)``; see the module docstring.
 GRIDS: dict[str, tuple[int, int]] = {
@@ -154,7 +155,7 @@ def grid_shape(bins: tuple[int, int] | str) -> tuple[int, int]:
     except (TypeError, ValueError):
         raise InputError(f"bins: expected (nx, ny) or a grid name, got {bins!r}") from None
     for name, value in (("nx", nx), ("ny", ny)):
-        if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < 1:
+        if not (is_integer(value) and value >= 1):
             raise InputError(f"bins: {name} must be a positive integer, got {value!r}")
     return (int(nx), int(ny))
 

@@ -13,6 +13,7 @@ from matplotlib.patches import Circle, Rectangle
 from papa_analysis.errors import InputError
 from papa_analysis.geometry import SIDES, TaskGeometry
 from papa_analysis.heatmaps.histogram import Histogram2D
+from papa_analysis.scalars import is_integer
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -119,7 +120,7 @@ def plot_heatmap(
     """
     if not isinstance(hist, Histogram2D):
         raise InputError(f"hist: expected a Histogram2D, got {type(hist).__name__}")
-    if isinstance(n_colors, bool) or not isinstance(n_colors, int | np.integer) or n_colors < 1:
+    if not (is_integer(n_colors) and n_colors >= 1):
         raise InputError(f"n_colors: expected a positive integer, got {n_colors!r}")
     if cmap not in colormaps:
         raise InputError(f"cmap: unknown matplotlib colour map {cmap!r}")

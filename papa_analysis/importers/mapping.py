@@ -18,6 +18,7 @@ import numpy as np
 
 from papa_analysis.errors import InputError
 from papa_analysis.geometry import TaskGeometry
+from papa_analysis.scalars import is_finite_number, is_integer
 from papa_analysis.schema import table_schema
 
 #: Seconds per unit of the time column.
@@ -317,10 +318,10 @@ def parse_mapping(data: dict[str, Any], path: Path) -> Mapping:
     transform = _transform(ctx, ctx.section(data, "transform"))
     name = ctx.string(dataset, "name", "[dataset]", required=True)
     rate = dataset.get("nominal_rate_hz")
-    if rate is not None and not (_number(rate) and rate > 0):
+    if rate is not None and not (is_finite_number(rate) and rate > 0):
         ctx.fail(f"[dataset] nominal_rate_hz must be a positive number, got {rate!r}")
     practice = dataset.get("practice_blocks", [])
-    if not (isinstance(practice, list) and all(_integer(b) and b >= 1 for b in practice)):
+    if not (isinstance(practice, list) and all(is_integer(b) and b >= 1 for b in practice)):
         ctx.fail(f"[dataset] practice_blocks must be a list of block numbers, got {practice!r}")
     check = dataset.get("check_ranges", True)
     if not isinstance(check, bool):
@@ -403,14 +404,6 @@ class _Context:
         return value
 
 
-def _number(value: Any) -> bool:
-    return isinstance(value, int | float) and not isinstance(value, bool) and np.isfinite(value)
-
-
-def _integer(value: Any) -> bool:
-    return isinstance(value, int) and not isinstance(value, bool)
-
-
 def _pattern(ctx: _Context, text: Any, where: str) -> re.Pattern[str]:
     if not isinstance(text, str):
         ctx.fail(f"{where} filename must be a regular expression string, got {text!r}")
@@ -438,7 +431,7 @@ def _source(ctx: _Context, spec: Any, where: str, integer: bool) -> Source:
     if len(given) != 1:
         ctx.fail(f"{where} needs exactly one of column, filename, value; got {given or 'none'}")
     offset = spec.get("offset", 0)
-    if not _integer(offset):
+    if not is_integer(offset):
         ctx.fail(f"{where} offset must be an integer, got {offset!r}")
     kind = given[0]
     if kind == "column":
@@ -449,7 +442,7 @@ def _source(ctx: _Context, spec: Any, where: str, integer: bool) -> Source:
     if kind == "filename":
         return Source(pattern=_pattern(ctx, spec["filename"], where), offset=offset, where=where)
     value = spec["value"]
-    if integer and not _integer(value):
+    if integer and not is_integer(value):
         ctx.fail(f"{where} value must be an integer, got {value!r}")
     if not integer and not isinstance(value, str):
         ctx.fail(f"{where} value must be a string, got {value!r}")
@@ -511,13 +504,15 @@ def _transform(ctx: _Context, table: dict[str, Any]) -> Transform:
             + ", ".join(str(table.get(a, f"+{a}")) for a in "xyz")
         )
     origin = table.get("origin", [0.0, 0.0, 0.0])
-    if not (isinstance(origin, list) and len(origin) == 3 and all(_number(v) for v in origin)):
+    if not (
+        isinstance(origin, list) and len(origin) == 3 and all(is_finite_number(v) for v in origin)
+    ):
         ctx.fail(
             "[transform] origin must be three numbers: the table-frame origin in logged "
             f"coordinates and units, got {origin!r}"
         )
     scale = table.get("scale", 1.0)
-    if not (_number(scale) and scale > 0):
+    if not (is_finite_number(scale) and scale > 0):
         ctx.fail(f"[transform] scale must be a positive number, got {scale!r}")
     return Transform(
         axes=tuple(axes),

@@ -9,11 +9,11 @@ that gives a bell-shaped profile) and are tuned on simulated tables as described
 
 from __future__ import annotations
 
-import math
 from dataclasses import asdict, dataclass
 from typing import Any
 
 from papa_analysis.errors import InputError
+from papa_analysis.scalars import is_finite_number, is_integer
 
 SOURCES: dict[str, str] = {
     "v_max_mps": (
@@ -62,7 +62,7 @@ def _check_positive(
 ) -> None:
     problems = []
     for name, value in values.items():
-        ok = isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
+        ok = is_finite_number(value)
         if ok and (value > 0 or (name in allow_zero and value == 0)):
             continue
         expected = "a finite number >= 0" if name in allow_zero else "a finite number > 0"
@@ -165,12 +165,10 @@ class DecisionParams:
     choice_slope: float = 5.0
 
     def __post_init__(self) -> None:
-        if not (isinstance(self.n_steps, int) and not isinstance(self.n_steps, bool)):
+        if not is_integer(self.n_steps):
             raise InputError(f"DecisionParams: n_steps must be an integer, got {self.n_steps!r}")
         gamma = self.pickup_height_exponent
-        if not (isinstance(gamma, int | float) and not isinstance(gamma, bool)) or not (
-            math.isfinite(gamma)
-        ):
+        if not is_finite_number(gamma):
             raise InputError(
                 f"DecisionParams: pickup_height_exponent must be a finite number, got {gamma!r}"
             )

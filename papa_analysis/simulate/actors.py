@@ -17,6 +17,7 @@ import numpy as np
 
 from papa_analysis.errors import InputError
 from papa_analysis.model.params import DecisionParams, MovementParams
+from papa_analysis.scalars import is_finite_number
 
 SOURCES: dict[str, str] = {
     "papa height_m": "assumption: the mean height of the simulated population (1.70 m)",
@@ -85,10 +86,6 @@ SOURCES: dict[str, str] = {
 }
 
 
-def _finite(value: Any) -> bool:
-    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
-
-
 def _check(owner: str, checks: dict[str, tuple[Any, bool, str]]) -> None:
     """Raise one InputError listing every ``name: (value, ok, expected)`` that is not ok."""
     problems = [
@@ -146,10 +143,15 @@ class NoiseParams:
 
     def __post_init__(self) -> None:
         checks = {
-            k: (v, _finite(v) and v >= 0, "a finite number >= 0") for k, v in asdict(self).items()
+            k: (v, is_finite_number(v) and v >= 0, "a finite number >= 0")
+            for k, v in asdict(self).items()
         }
         tau = self.drive_noise_tau_s
-        checks["drive_noise_tau_s"] = (tau, _finite(tau) and tau > 0, "a finite number > 0")
+        checks["drive_noise_tau_s"] = (
+            tau,
+            is_finite_number(tau) and tau > 0,
+            "a finite number > 0",
+        )
         _check("NoiseParams", checks)
 
 
@@ -209,37 +211,38 @@ class ActorParams:
                 "kind": (self.kind, self.kind in ("human", "agent"), "'human' or 'agent'"),
                 "height_m": (
                     self.height_m,
-                    _finite(self.height_m) and 0.5 <= self.height_m <= 2.5,
+                    is_finite_number(self.height_m) and 0.5 <= self.height_m <= 2.5,
                     "in [0.5, 2.5] m",
                 ),
                 "arm_length_m": (
                     self.arm_length_m,
-                    _finite(self.arm_length_m) and 0.3 <= self.arm_length_m <= 1.2,
+                    is_finite_number(self.arm_length_m) and 0.3 <= self.arm_length_m <= 1.2,
                     "in [0.3, 1.2] m",
                 ),
                 "waist_height_m": (
                     self.waist_height_m,
-                    _finite(self.waist_height_m) and 0.3 <= self.waist_height_m <= 1.5,
+                    is_finite_number(self.waist_height_m) and 0.3 <= self.waist_height_m <= 1.5,
                     "in [0.3, 1.5] m",
                 ),
                 "reaction_delay_s": (
                     self.reaction_delay_s,
-                    _finite(self.reaction_delay_s) and self.reaction_delay_s >= 0,
+                    is_finite_number(self.reaction_delay_s) and self.reaction_delay_s >= 0,
                     "a finite number >= 0",
                 ),
                 "contact_pause_s": (
                     self.contact_pause_s,
-                    _finite(self.contact_pause_s) and self.contact_pause_s >= 0,
+                    is_finite_number(self.contact_pause_s) and self.contact_pause_s >= 0,
                     "a finite number >= 0",
                 ),
                 "grasp_pause_s": (
                     self.grasp_pause_s,
-                    _finite(self.grasp_pause_s) and self.grasp_pause_s >= 0,
+                    is_finite_number(self.grasp_pause_s) and self.grasp_pause_s >= 0,
                     "a finite number >= 0",
                 ),
                 "pass_offset_m": (
                     self.pass_offset_m,
-                    len(self.pass_offset_m) == 2 and all(_finite(v) for v in self.pass_offset_m),
+                    len(self.pass_offset_m) == 2
+                    and all(is_finite_number(v) for v in self.pass_offset_m),
                     "two finite numbers (dx, dy)",
                 ),
                 "sex": (self.sex, self.sex in (None, "F", "M"), "None, 'F' or 'M'"),
@@ -381,11 +384,12 @@ class HumanPopulation:
             for name in ("arm_cv", "waist_cv", "v_max_cv", "gain_cv", "sigma_s_sd", "delta_s_cv")
         }
         checks: dict[str, tuple[Any, bool, str]] = {
-            name: (v, _finite(v) and v >= 0, "a finite number >= 0") for name, v in nonneg.items()
+            name: (v, is_finite_number(v) and v >= 0, "a finite number >= 0")
+            for name, v in nonneg.items()
         }
         checks["p_female"] = (
             self.p_female,
-            _finite(self.p_female) and 0 <= self.p_female <= 1,
+            is_finite_number(self.p_female) and 0 <= self.p_female <= 1,
             "a probability in [0, 1]",
         )
         for name in (
@@ -396,13 +400,13 @@ class HumanPopulation:
             "pass_offset_sd_m",
         ):
             value = getattr(self, name)
-            checks[name] = (value, _finite(value) and value >= 0, "a finite number >= 0")
+            checks[name] = (value, is_finite_number(value) and value >= 0, "a finite number >= 0")
         for name in ("height_female_m", "height_male_m", "reaction_delay_s"):
             mean, sd = getattr(self, name)
-            ok = _finite(mean) and mean > 0 and _finite(sd) and sd >= 0
+            ok = is_finite_number(mean) and mean > 0 and is_finite_number(sd) and sd >= 0
             checks[name] = ((mean, sd), ok, "(mean > 0, sd >= 0)")
         gamma = self.pickup_height_exponent
-        checks["pickup_height_exponent"] = (gamma, _finite(gamma), "a finite number")
+        checks["pickup_height_exponent"] = (gamma, is_finite_number(gamma), "a finite number")
         low, high = self.age_years
         ok = isinstance(low, int) and isinstance(high, int) and 0 <= low <= high
         checks["age_years"] = ((low, high), ok, "(low, high) integers with 0 <= low <= high")

@@ -17,6 +17,7 @@ import pandas as pd
 
 from papa_analysis.errors import InputError
 from papa_analysis.geometry import TARGET_COLORS, TaskGeometry
+from papa_analysis.scalars import is_finite_number, is_integer
 
 SOURCES: dict[str, str] = {
     "n_blocks": "paper, section 2.1.4: two experimental blocks",
@@ -143,23 +144,15 @@ class Protocol:
                 shown = getattr(self, name) if value is None else value
                 problems.append(f"{name} must be {expected}, got {shown!r}")
 
-        def is_int(v: Any) -> bool:
-            return isinstance(v, int | np.integer) and not isinstance(v, bool)
-
         def pos(v: Any) -> bool:
-            return (
-                isinstance(v, int | float)
-                and not isinstance(v, bool)
-                and math.isfinite(v)
-                and v > 0
-            )
+            return is_finite_number(v) and v > 0
 
-        need("n_blocks", is_int(self.n_blocks) and self.n_blocks >= 1, "an integer >= 1")
-        need("n_trials", is_int(self.n_trials) and self.n_trials >= 1, "an integer >= 1")
+        need("n_blocks", is_integer(self.n_blocks) and self.n_blocks >= 1, "an integer >= 1")
+        need("n_trials", is_integer(self.n_trials) and self.n_trials >= 1, "an integer >= 1")
         need(
             "practice_trials",
             len(self.practice_trials) == 2
-            and all(is_int(n) and n >= 1 for n in self.practice_trials),
+            and all(is_integer(n) and n >= 1 for n in self.practice_trials),
             "two integers >= 1",
         )
         for name in ("update_rate_hz", "log_rate_hz", "time_limit_s", "lift_speed_mps"):
@@ -174,7 +167,7 @@ class Protocol:
         need("iti_s", pos(low) and pos(high) and low <= high, "(low, high) with 0 < low <= high")
         need(
             "pass_points_per_axis",
-            is_int(self.pass_points_per_axis) and self.pass_points_per_axis >= 2,
+            is_integer(self.pass_points_per_axis) and self.pass_points_per_axis >= 2,
             "an integer >= 2",
         )
         need("lift_peak_m", pos(self.lift_peak_m), "a finite number > 0")

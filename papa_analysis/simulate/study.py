@@ -21,6 +21,7 @@ from papa_analysis.errors import InputError
 from papa_analysis.geometry import SIDES, TARGET_COLORS, TaskGeometry
 from papa_analysis.io.dataset import Dataset, DatasetMeta
 from papa_analysis.parallel import parallel_map, spawn_seeds
+from papa_analysis.scalars import is_integer
 from papa_analysis.simulate import kernel as K
 from papa_analysis.simulate.actors import ActorParams, HumanPopulation, papa_actor
 from papa_analysis.simulate.protocol import Protocol, pass_points, trial_schedule
@@ -220,7 +221,7 @@ def simulate_study(
     config = StudyConfig() if config is None else config
     counts = {"HHI": n_hhi, "HAI-deception": n_deception, "HAI-informed": n_informed}
     for cond, n in counts.items():
-        if not (isinstance(n, int | np.integer) and not isinstance(n, bool) and n >= 0):
+        if not (is_integer(n) and n >= 0):
             raise InputError(
                 f"simulate_study: the number of {cond} sessions must be an integer >= 0, got {n!r}"
             )

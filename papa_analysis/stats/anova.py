@@ -28,9 +28,35 @@ def _tukey_q_crit(k: int, df: int) -> float:
     return float(stats.studentized_range.ppf(TUKEY_CONFIDENCE, k, df))
 
 
-def _with_ci(table: pd.DataFrame, k: int, df: int) -> pd.DataFrame:
-    half = _tukey_q_crit(k, df) * table["se"] / np.sqrt(2.0)
-    return table.assign(ci_low=table["diff"] - half, ci_high=table["diff"] + half)
+def _tukey_table(
+    s: GroupSummary,
+    a: np.ndarray,
+    b: np.ndarray,
+    diff: np.ndarray,
+    se: np.ndarray,
+    q: np.ndarray,
+    p: np.ndarray,
+) -> pd.DataFrame:
+    """The documented Tukey table of the group pairs ``(a[i], b[i])``."""
+    half = _tukey_q_crit(s.k, s.df_within) * se / np.sqrt(2.0)
+    return pd.DataFrame(
+        {
+            "group_a": np.array(s.labels, dtype=object)[a],
+            "group_b": np.array(s.labels, dtype=object)[b],
+            "mean_a": s.mean[a],
+            "mean_b": s.mean[b],
+            "n_a": s.n[a],
+            "n_b": s.n[b],
+            "diff": diff,
+            "se": se,
+            "q": q,
+            "df": s.df_within,
+            "p_tukey": p,
+            "ci_low": diff - half,
+            "ci_high": diff + half,
+            "hedges_g": _hedges(s, a, b),
+        }
+    )
 
 
 def _anova_table(s: GroupSummary) -> pd.DataFrame:
@@ -230,23 +256,15 @@ def tukey(data: pd.DataFrame, dv: str, between: str) -> pd.DataFrame:
     index = {lab: i for i, lab in enumerate(s.labels)}
     a = np.array([index[x] for x in pw["A"]])
     b = np.array([index[x] for x in pw["B"]])
-    out = pd.DataFrame(
-        {
-            "group_a": pw["A"].to_numpy(dtype=object),
-            "group_b": pw["B"].to_numpy(dtype=object),
-            "mean_a": pw["mean_A"].to_numpy(dtype=float),
-            "mean_b": pw["mean_B"].to_numpy(dtype=float),
-            "n_a": s.n[a],
-            "n_b": s.n[b],
-            "diff": pw["diff"].to_numpy(dtype=float),
-            "se": pw["se"].to_numpy(dtype=float),
-            "q": np.sqrt(2.0) * np.abs(pw["T"].to_numpy(dtype=float)),
-            "df": s.df_within,
-            "p_tukey": pw["p_tukey"].to_numpy(dtype=float),
-        }
+    return _tukey_table(
+        s,
+        a,
+        b,
+        diff=pw["diff"].to_numpy(dtype=float),
+        se=pw["se"].to_numpy(dtype=float),
+        q=np.sqrt(2.0) * np.abs(pw["T"].to_numpy(dtype=float)),
+        p=pw["p_tukey"].to_numpy(dtype=float),
     )
-    out = _with_ci(out, s.k, s.df_within)
-    return out.assign(hedges_g=_hedges(s, a, b))
 
 
 def tukey_from_summary(summary: pd.DataFrame, *, group: str = "group") -> pd.DataFrame:
@@ -290,20 +308,5 @@ def tukey_from_summary(summary: pd.DataFrame, *, group: str = "group") -> pd.Dat
     se = np.sqrt(s.ms_within * (1.0 / s.n[a] + 1.0 / s.n[b]))
     diff = s.mean[a] - s.mean[b]
     q = np.sqrt(2.0) * np.abs(diff) / se
-    out = pd.DataFrame(
-        {
-            "group_a": np.array(s.labels, dtype=object)[a],
-            "group_b": np.array(s.labels, dtype=object)[b],
-            "mean_a": s.mean[a],
-            "mean_b": s.mean[b],
-            "n_a": s.n[a],
-            "n_b": s.n[b],
-            "diff": diff,
-            "se": se,
-            "q": q,
-            "df": s.df_within,
-            "p_tukey": np.clip(stats.studentized_range.sf(q, s.k, s.df_within), 0.0, 1.0),
-        }
-    )
-    out = _with_ci(out, s.k, s.df_within)
-    return out.assign(hedges_g=_hedges(s, a, b))
+    p = np.clip(stats.studentized_range.sf(q, s.k, s.df_within), 0.0, 1.0)
+    return _tukey_table(s, a, b, diff=diff, se=se, q=q, p=p)

@@ -56,6 +56,7 @@ import pandas as pd
 from scipy import integrate, optimize, special
 
 from papa_analysis.errors import InputError, NotIdentifiableError
+from papa_analysis.scalars import is_finite_number
 from papa_analysis.stats.summary import GroupSummary
 
 #: Named prior scales of ``BayesFactor``'s fixed effects (``rscaleFixed``).
@@ -80,7 +81,7 @@ def _rscale(r: float | str) -> float:
                 f"r: unknown prior scale {r!r}; expected a number or one of {sorted(RSCALE_FIXED)}"
             )
         return RSCALE_FIXED[r]
-    if isinstance(r, bool) or not isinstance(r, int | float) or not (math.isfinite(r) and r > 0):
+    if not (is_finite_number(r) and r > 0):
         raise InputError(f"r: the prior scale must be a positive number, got {r!r}")
     return float(r)
 
@@ -327,9 +328,9 @@ def bayes_anova_from_summary(
         log_bf, err = _from_summary(s, rscale)
         return _model_table(log_bf, err, s.factor)
     for name, dof in (("df_between", df_between), ("df_within", df_within)):
-        if isinstance(dof, bool) or not isinstance(dof, int | float) or dof < 1 or dof != int(dof):
+        if not (is_finite_number(dof) and dof >= 1 and dof == int(dof)):
             raise InputError(f"{name}: expected a whole number >= 1, got {dof!r}")
-    if isinstance(f, bool) or not isinstance(f, int | float) or not (math.isfinite(f) and f >= 0):
+    if not (is_finite_number(f) and f >= 0):
         raise InputError(f"f: expected a finite F statistic >= 0, got {f!r}")
     k = int(df_between) + 1
     n_total = int(df_between) + int(df_within) + 1

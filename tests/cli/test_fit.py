@@ -103,55 +103,6 @@ def test_fit_exponent_delta(study, tmp_path):
     assert "gamma" in set(pd.read_csv(out)["parameter"])
 
 
-def test_errors_are_one_clear_line(study, tmp_path, capsys):
-    assert (
-        main(
-            [
-                "fit",
-                str(study),
-                "--decision",
-                "pass",
-                "--delta",
-                "height",
-                "--out",
-                str(tmp_path / "x.csv"),
-            ]
-        )
-        == 1
-    )
-    assert "--delta applies to the pick-up decision only" in capsys.readouterr().err
-    assert (
-        main(
-            [
-                "fit",
-                str(study),
-                "--decision",
-                "pickup",
-                "--out",
-                str(tmp_path / "missing" / "x.csv"),
-            ]
-        )
-        == 1
-    )
-    assert "does not exist" in capsys.readouterr().err
-    assert (
-        main(
-            [
-                "fit",
-                str(study),
-                "--decision",
-                "pickup",
-                "--condition",
-                "HAI-informed",
-                "--out",
-                str(tmp_path / "x.csv"),
-            ]
-        )
-        == 1
-    )
-    assert "no trial left" in capsys.readouterr().err
-
-
 def test_height_exponent_is_passed_to_the_fit(study, tmp_path):
     def sigma(*extra):
         out = tmp_path / f"h{len(extra)}.csv"
@@ -168,6 +119,8 @@ def test_height_exponent_is_passed_to_the_fit(study, tmp_path):
 @pytest.mark.parametrize(
     ("extra", "message"),
     [
+        (["--decision", "pass", "--delta", "height"], "--delta applies to the pick-up decision"),
+        (["--decision", "pickup", "--condition", "HAI-informed"], "no trial left"),
         (["--decision", "pass", "--height-exponent", "0"], "applies to the pick-up decision only"),
         (
             ["--decision", "pickup", "--delta", "exponent", "--height-exponent", "0"],
@@ -176,6 +129,12 @@ def test_height_exponent_is_passed_to_the_fit(study, tmp_path):
         (["--decision", "pickup", "--height-exponent", "nan"], "expected a finite number, got nan"),
     ],
 )
-def test_height_exponent_errors(study, tmp_path, capsys, extra, message):
+def test_errors_are_one_clear_line(study, tmp_path, capsys, extra, message):
     assert main(["fit", str(study), *extra, "--out", str(tmp_path / "x.csv")]) == 1
     assert message in capsys.readouterr().err
+
+
+def test_missing_output_folder_is_named(study, tmp_path, capsys):
+    out = tmp_path / "missing" / "x.csv"
+    assert main(["fit", str(study), "--decision", "pickup", "--out", str(out)]) == 1
+    assert "does not exist" in capsys.readouterr().err

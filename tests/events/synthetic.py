@@ -26,6 +26,30 @@ PLACE_RADIUS = 0.02  # the logger places a disc whose centre is this close to it
 APPROACH_GAP = 0.07  # the approach stops with the hand centre this far from the disc centre
 
 
+def point_track(
+    x: np.ndarray,
+    time: np.ndarray,
+    *,
+    trial: int = 1,
+    point: str = "hand_A",
+    y: float = 0.2,
+    z: float | np.ndarray = 0.0,
+) -> pd.DataFrame:
+    """Frames of one point of block 1 of session S1 moving along x (a hand-written track)."""
+    return pd.DataFrame(
+        {
+            "session_id": "S1",
+            "block": 1,
+            "trial": trial,
+            "time": np.asarray(time, dtype=float),
+            "point": point,
+            "x": np.asarray(x, dtype=float),
+            "y": y,
+            "z": z,
+        }
+    )
+
+
 @dataclass(frozen=True)
 class Scenario:
     """What happens in one trial.

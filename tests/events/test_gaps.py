@@ -15,25 +15,14 @@ from papa_analysis.events import (
     flag_gap_trials,
     interpolate_gaps,
 )
+from tests.events.synthetic import point_track
 
 RATE = 10.0  # 0.1 s steps keep the hand-computed expectations readable
 
 
-def _track(x, *, trial=1, point="hand_A", time=None, z=None) -> pd.DataFrame:
-    x = np.asarray(x, dtype=float)
-    t = np.arange(x.size) / RATE if time is None else np.asarray(time, dtype=float)
-    return pd.DataFrame(
-        {
-            "session_id": "S1",
-            "block": 1,
-            "trial": trial,
-            "time": t,
-            "point": point,
-            "x": x,
-            "y": 0.2,
-            "z": 0.0 if z is None else z,
-        }
-    )
+def _track(x, *, trial=1, point="hand_A", time=None, z=0.0) -> pd.DataFrame:
+    t = np.arange(len(x)) / RATE if time is None else time
+    return point_track(x, t, trial=trial, point=point, z=z)
 
 
 def test_interior_edge_and_whole_track_gaps():

@@ -8,6 +8,7 @@ import pytest
 
 from papa_analysis.errors import InputError
 from papa_analysis.events import movement_segments, planar_speed
+from tests.events.synthetic import point_track
 
 RATE = 70.0
 # minimum-jerk reach: speed = D/T * 30 tau^2 (1 - tau)^2, peak 1.875 D/T at tau = 0.5;
@@ -21,17 +22,7 @@ def _reach(t, start, duration, distance):
 
 
 def _frames(x, t, point="hand_A", trial=1):
-    return pd.DataFrame(
-        {
-            "session_id": "S1",
-            "block": 1,
-            "trial": trial,
-            "time": t,
-            "point": point,
-            "x": 0.2 + x,
-            "y": 0.3,
-        }
-    )
+    return point_track(0.2 + np.asarray(x), t, point=point, trial=trial, y=0.3)
 
 
 def test_one_minimum_jerk_reach():
