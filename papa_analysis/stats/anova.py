@@ -184,19 +184,13 @@ def anova_from_summary(summary: pd.DataFrame, *, group: str = "group") -> pd.Dat
     Returns
     -------
     pandas.DataFrame
-        One row: ``source`` (the factor's name); ``df_between`` (k - 1); ``df_within``
-        (N - k); ``ss_between``, ``ss_within`` (sums of squares); ``ms_between``,
-        ``ms_within`` (mean squares); ``F`` (ms_between / ms_within); ``p`` (upper tail of
-        F(df_between, df_within)); ``eta_sq`` (ss_between / (ss_between + ss_within),
-        equal to partial eta squared in a one-way design); ``n_total`` (N); ``n_groups``
-        (k).
+        One row with the columns of :func:`anova`.
 
     Raises
     ------
     InputError
-        If a column is missing or not numeric, values are missing or infinite, there are
-        fewer than two groups, every group has a single value, or every group is constant
-        (zero within-group variance: F is undefined).
+        If the summary is invalid (see :meth:`GroupSummary.from_table`), there are fewer than
+        two groups, every group has a single value, or every group is constant.
 
     Examples
     --------
@@ -280,21 +274,13 @@ def tukey_from_summary(summary: pd.DataFrame, *, group: str = "group") -> pd.Dat
     Returns
     -------
     pandas.DataFrame
-        One row per pair of groups (in group order): ``group_a``, ``group_b``; ``mean_a``,
-        ``mean_b``; ``n_a``, ``n_b``; ``diff`` (mean_a - mean_b); ``se`` (standard error of
-        the difference, sqrt(ms_within (1/n_a + 1/n_b))); ``q`` (studentized range
-        statistic, sqrt(2) |diff| / se); ``df`` (N - k); ``p_tukey`` (Tukey-Kramer p-value,
-        upper tail of the studentized range with k groups and df degrees of freedom);
-        ``ci_low``, ``ci_high`` (95 % family-wise interval of diff, as R's ``TukeyHSD``);
-        ``hedges_g`` (diff over the two groups' pooled SD, times the small-sample
-        correction 1 - 3 / (4 (n_a + n_b) - 9); NaN when both groups have one value).
+        The columns of :func:`tukey`, one row per pair of groups in group order.
 
     Raises
     ------
     InputError
-        If a column is missing or not numeric, values are missing or infinite, there are
-        fewer than two groups, every group has a single value, or every group is constant
-        (zero within-group variance: F is undefined).
+        If the summary is invalid (see :meth:`GroupSummary.from_table`), there are fewer than
+        two groups, every group has a single value, or every group is constant.
 
     Examples
     --------
