@@ -7,11 +7,8 @@ saves datasets; ``model`` and ``simulate`` produce simulated studies; the analys
 ``stats``) take and return pandas tables; ``report`` and ``cli`` sit on top.
 """
 
-from importlib.metadata import PackageNotFoundError, version
-
-try:
-    __version__ = version("papa-analysis")
-except PackageNotFoundError:  # running from a source tree that was never installed
-    __version__ = "0+unknown"
+#: The single source of the version: pyproject.toml reads it from here, and importing it
+#: costs nothing (``importlib.metadata`` would add a tenth of a second to every command).
+__version__ = "0.1.0"
 
 __all__ = ["__version__"]

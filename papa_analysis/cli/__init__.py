@@ -3,7 +3,10 @@
 Each module in this package (other than this one) is a subcommand and defines
 ``register(subparsers) -> None``, which adds its parser and sets ``func`` to a callable
 taking the parsed arguments and returning the exit status. Modules are discovered, so a new
-subcommand is one new file.
+subcommand is one new file. Every module is imported to build the parser, so at module level
+a subcommand imports only the standard library, ``cli._common`` and ``errors``; what its
+``func`` needs is imported inside it. ``papa --help`` then starts as fast as Python itself
+(``tests/cli/test_startup.py`` checks that no analysis package is loaded).
 """
 
 from __future__ import annotations

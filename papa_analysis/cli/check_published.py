@@ -6,7 +6,6 @@ import argparse
 import sys
 
 from papa_analysis.cli._common import add_command
-from papa_analysis.stats.published import check_published, format_check
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -34,6 +33,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Print the check table; the exit status is 0 whatever the paper's disagreements."""
+    from papa_analysis.stats.published import check_published, format_check
+
     table = check_published()
     if args.only_disagreements:
         table = table[~table["agrees"]].reset_index(drop=True)

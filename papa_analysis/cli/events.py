@@ -5,8 +5,6 @@ from __future__ import annotations
 import argparse
 
 from papa_analysis.cli._common import add_command
-from papa_analysis.events import compare_events, derive_events, event_columns
-from papa_analysis.io import load_dataset
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -37,6 +35,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Print the agreement summary and the first disagreements; 0 unless an error occurs."""
+    from papa_analysis.events import compare_events, derive_events, event_columns
+    from papa_analysis.io import load_dataset
+
     dataset = load_dataset(args.path)
     derived = derive_events(dataset, holder=args.holder)
     if args.out:

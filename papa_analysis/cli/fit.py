@@ -10,9 +10,6 @@ from pathlib import Path
 
 from papa_analysis.cli._common import add_command
 from papa_analysis.errors import InputError
-from papa_analysis.fit import FitWarning, fit_pass, fit_pickup
-from papa_analysis.io import load_dataset
-from papa_analysis.model import DecisionParams
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -88,6 +85,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Load the dataset, fit, write the CSV file(s) and print a short summary."""
+    from papa_analysis.fit import FitWarning, fit_pass, fit_pickup
+    from papa_analysis.io import load_dataset
+    from papa_analysis.model import DecisionParams
+
     if args.decision == "pass" and args.delta is not None:
         raise InputError(
             "--delta applies to the pick-up decision only (the pass drive has delta_s)"

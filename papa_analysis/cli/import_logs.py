@@ -6,8 +6,6 @@ import argparse
 
 from papa_analysis.cli._common import add_command
 from papa_analysis.errors import InputError
-from papa_analysis.importers import import_bids, import_wide
-from papa_analysis.io import save_dataset
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -36,6 +34,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Import, validate and save; print what was written."""
+    from papa_analysis.importers import import_bids, import_wide
+    from papa_analysis.io import save_dataset
+
     if args.bids:
         if len(args.files) != 1:
             raise InputError(f"--bids takes one BIDS folder, got {len(args.files)} paths")

@@ -5,8 +5,6 @@ from __future__ import annotations
 import argparse
 
 from papa_analysis.cli._common import add_command
-from papa_analysis.io import load_dataset
-from papa_analysis.io.summary import summarize
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -23,5 +21,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Load (which validates) and print the summary."""
+    from papa_analysis.io import load_dataset
+    from papa_analysis.io.summary import summarize
+
     print(summarize(load_dataset(args.path)).to_text())
     return 0

@@ -9,8 +9,6 @@ from pathlib import Path
 
 from papa_analysis.cli._common import add_command
 from papa_analysis.errors import InputError
-from papa_analysis.io import save_dataset
-from papa_analysis.simulate import StudyConfig, simulate_study
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -65,6 +63,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Simulate, save, and print a one-line summary; 0 on success."""
+    from papa_analysis.io import save_dataset
+    from papa_analysis.simulate import StudyConfig, simulate_study
+
     if Path(args.out).exists() and not args.overwrite:
         raise InputError(f"--out {args.out} already exists (pass --overwrite to replace it)")
     base = StudyConfig()

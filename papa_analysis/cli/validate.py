@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 
 from papa_analysis.cli._common import add_command
-from papa_analysis.io import validate_dataset
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -22,6 +21,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Print the problems; 0 when there are no errors (warnings allowed), else 1."""
+    from papa_analysis.io import validate_dataset
+
     problems = validate_dataset(args.path)
     for problem in problems:
         print(problem)

@@ -4,11 +4,13 @@ from __future__ import annotations
 
 import json
 import re
+from collections.abc import Callable
 from dataclasses import dataclass
+from functools import cache
 from pathlib import Path
 from typing import Any
 
-import jsonschema
+import fastjsonschema
 
 from papa_analysis.errors import InputError
 from papa_analysis.geometry import TaskGeometry
@@ -43,6 +45,21 @@ class Descriptor:
     resources: dict[str, Resource]
 
 
+@cache
+def _profile_check() -> Callable[[Any], Any]:
+    # fastjsonschema turns the profile into Python code once per process (tens of ms), where
+    # importing jsonschema takes seconds (README, Dependencies).
+    return fastjsonschema.compile(dataset_profile())
+
+
+def _profile_message(err: fastjsonschema.JsonSchemaValueException) -> str:
+    """``at resources/0/format: value 'xlsx' must be one of [...]`` from fastjsonschema's error."""
+    where = "/".join(str(p) for p in err.path[1:]) or "(top level)"
+    rule = err.message.removeprefix(f"{err.name} ")
+    value = "" if isinstance(err.value, dict | list) else f"value {err.value!r} "
+    return f"at {where}: {value}{rule}"
+
+
 def read_descriptor(folder: Path) -> tuple[Descriptor | None, list[Problem]]:
     """Parse and check ``folder/datapackage.json``; ``None`` when it cannot be used."""
     path = folder / DESCRIPTOR
@@ -60,17 +77,10 @@ def read_descriptor(folder: Path) -> tuple[Descriptor | None, list[Problem]]:
         raw = json.loads(path.read_text(encoding="utf-8"))
     except (UnicodeDecodeError, json.JSONDecodeError) as exc:
         return None, [Problem("datapackage", DESCRIPTOR, f"not valid JSON: {exc}")]
-    validator = jsonschema.Draft202012Validator(dataset_profile())
-    problems = [
-        Problem(
-            "datapackage",
-            DESCRIPTOR,
-            f"at {'/'.join(str(p) for p in err.absolute_path) or '(top level)'}: {err.message}",
-        )
-        for err in sorted(validator.iter_errors(raw), key=lambda e: list(e.absolute_path))
-    ]
-    if problems:
-        return None, problems
+    try:
+        _profile_check()(raw)
+    except fastjsonschema.JsonSchemaValueException as err:
+        return None, [Problem("datapackage", DESCRIPTOR, _profile_message(err))]
     papa = raw["papa"]
     if papa["schema_version"].split(".")[0] != schema_version().split(".")[0]:
         return None, [
@@ -94,6 +104,7 @@ def read_descriptor(folder: Path) -> tuple[Descriptor | None, list[Problem]]:
         provenance=dict(papa.get("provenance", {})),
         schema_version=papa["schema_version"],
     )
+    problems: list[Problem] = []
     resources: dict[str, Resource] = {}
     for res in raw["resources"]:
         name = res["name"]
