@@ -67,7 +67,6 @@ def _setup():
 
 def measure_rate(n: int) -> float:
     """Agent-updates per second of ``n`` calls of the step (compiled unless JIT is disabled)."""
-    K.ensure_fresh_cache()
     args = _setup()
     _drive(10, 0.0, 1 / 80, *args)  # compile outside the timing
     start = time.perf_counter()

@@ -33,10 +33,10 @@ from typing import Any, Literal
 
 import numpy as np
 import pandas as pd
-from numba import njit
 
 from papa_analysis.decisions.datasets import pass_decisions, pickup_decisions
 from papa_analysis.errors import InputError
+from papa_analysis.jit import njit_cached
 from papa_analysis.model.equations import decision_rate, pass_drive, pickup_drive
 from papa_analysis.model.params import DecisionParams
 from papa_analysis.scalars import is_finite_number, is_integer
@@ -70,7 +70,7 @@ _PASS_NEEDS = (
 )
 
 
-@njit(cache=True)
+@njit_cached
 def _integrate(
     alpha: np.ndarray, start: np.ndarray, n_steps: int, step: float
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -32,7 +32,6 @@ from typing import Literal
 
 import numpy as np
 import pandas as pd
-from numba import njit
 
 from papa_analysis.decisions.model_prediction import (
     PASS_SEQUENCE,
@@ -42,6 +41,7 @@ from papa_analysis.decisions.model_prediction import (
     sequence_order,
 )
 from papa_analysis.errors import InputError, NotIdentifiableError
+from papa_analysis.jit import njit_cached
 from papa_analysis.model.params import DecisionParams
 
 DeltaMode = Literal["height", "exponent", "per-actor"]
@@ -554,7 +554,7 @@ def log_likelihood(
     return ll if np.ndim(theta) == 2 else ll[0]
 
 
-@njit(cache=True)
+@njit_cached
 def _adjoint(direct: np.ndarray, d_prev: np.ndarray, start: np.ndarray) -> np.ndarray:
     """``dLL/dx_t`` through the state chain: ``l_t = direct_t + l_{t+1} dx_{t+1}/dx_t``."""
     n = direct.shape[0]

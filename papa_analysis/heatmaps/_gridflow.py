@@ -23,8 +23,9 @@ basis, so rounding from the incremental updates does not accumulate into the res
 
 from __future__ import annotations
 
-import numba as nb
 import numpy as np
+
+from papa_analysis.jit import njit_cached
 
 
 class EMDSolverError(RuntimeError):
@@ -38,7 +39,7 @@ OK, PIVOT_LIMIT, BROKEN_TREE = 0, 1, 2
 _COARSEST_CELLS = 64
 
 
-@nb.njit(cache=True, inline="always")
+@njit_cached(inline="always")
 def _neighbour(k: int, d: int, nx: int, ny: int) -> int:
     """Node next to ``k`` in direction ``d`` (0: +x, 1: -x, 2: +y, 3: -y), -1 off the grid."""
     ix = k // ny
@@ -52,7 +53,7 @@ def _neighbour(k: int, d: int, nx: int, ny: int) -> int:
     return k - 1 if iy > 0 else -1
 
 
-@nb.njit(cache=True)
+@njit_cached
 def _neighbour_table(nx: int, ny: int) -> np.ndarray:
     """``table[4 * k + d]`` is :func:`_neighbour` ``(k, d)``: no division in the hot loops."""
     table = np.empty(4 * nx * ny, np.int64)
@@ -62,13 +63,13 @@ def _neighbour_table(nx: int, ny: int) -> np.ndarray:
     return table
 
 
-@nb.njit(cache=True)
+@njit_cached
 def _add_edge(mask: np.ndarray, k: int, d: int, nx: int, ny: int) -> None:
     mask[k] |= 1 << d
     mask[_neighbour(k, d, nx, ny)] |= 1 << (d ^ 1)
 
 
-@nb.njit(cache=True)
+@njit_cached
 def _comb_tree(nx: int, ny: int) -> np.ndarray:
     """Edge mask of a comb: every row along x, joined by the middle column along y."""
     mask = np.zeros(nx * ny, np.uint8)
@@ -83,7 +84,7 @@ def _comb_tree(nx: int, ny: int) -> np.ndarray:
     return mask
 
 
-@nb.njit(cache=True)
+@njit_cached
 def _refined_tree(coarse_parent: np.ndarray, cny: int, nx: int, ny: int) -> np.ndarray:
     """Edge mask of a fine spanning tree that follows a tree on the 2 x 2-coarsened grid."""
     mask = np.zeros(nx * ny, np.uint8)
@@ -108,12 +109,12 @@ def _refined_tree(coarse_parent: np.ndarray, cny: int, nx: int, ny: int) -> np.n
     return mask
 
 
-@nb.njit(cache=True)
+@njit_cached
 def _edge_cost(k: int, p: int, ny: int, dx: float, dy: float) -> float:
     return dx if abs(p - k) == ny else dy
 
 
-@nb.njit(cache=True)
+@njit_cached
 def _preorder(parent: np.ndarray, root: int, table: np.ndarray, order: np.ndarray) -> int:
     """Fill ``order`` with the tree's nodes, parents before children; return how many."""
     order[0] = root
@@ -129,7 +130,7 @@ def _preorder(parent: np.ndarray, root: int, table: np.ndarray, order: np.ndarra
     return tail
 
 
-@nb.njit(cache=True)
+@njit_cached
 def _tree_flows(
     supply: np.ndarray, parent: np.ndarray, order: np.ndarray, ny: int, dx: float, dy: float
 ) -> tuple[np.ndarray, float]:
@@ -143,7 +144,7 @@ def _tree_flows(
     return below, cost
 
 
-@nb.njit(cache=True)
+@njit_cached
 def _potentials(
     parent: np.ndarray,
     order: np.ndarray,
@@ -170,7 +171,7 @@ def _potentials(
         depth[k] = depth[p] + 1
 
 
-@nb.njit(cache=True)
+@njit_cached
 def _network_simplex(
     supply: np.ndarray, mask: np.ndarray, nx: int, ny: int, dx: float, dy: float, max_pivots: int
 ) -> tuple[float, np.ndarray, int]:

@@ -2,8 +2,9 @@
 
 Everything that happens per model update — both actors' decisions (100 Euler steps each),
 their movements (equations 1-2), contacts, releases, placements, timeouts and the logger's
-samples — runs inside :func:`run_block`, compiled by numba (``cache=True``: a second run
-loads the machine code from ``__pycache__``). No Python is interpreted per update.
+samples — runs inside :func:`run_block`, compiled by numba and cached on disk
+(:func:`papa_analysis.jit.njit_cached`: a second run loads the machine code). No Python is
+interpreted per update.
 
 Control structure (paper, section 3.2 and Figure 6; design notes, section 5), per actor:
 
@@ -41,9 +42,8 @@ linearly interpolated between the two model updates that bracket its time, its h
 the one of the earlier update. Samples before the first disc are not logged; the samples
 from one disc's appearance to the next belong to that disc's trial.
 
-Numba's cache only notices edits of this file, not of the functions it inlines from
-:mod:`papa_analysis.model`; :func:`ensure_fresh_cache` (called before every block) compares a
-compiled probe of those functions with their Python versions and recompiles when they differ.
+The cache is keyed on this file and every module it imports (the model's equations are
+compiled into this code), so an edit of :mod:`papa_analysis.model` recompiles the kernel.
 """
 
 from __future__ import annotations
@@ -51,16 +51,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from papa_analysis.jit import njit_cached
 from papa_analysis.model.decision import euler_decision
 from papa_analysis.model.equations import (
-    decision_rate,
-    heading_acceleration,
     pass_drive,
     pickup_drive,
-    speed_acceleration,
-    wrap_angle,
 )
 from papa_analysis.model.movement import movement_step
 from papa_analysis.simulate.actors import ActorParams
@@ -146,7 +142,7 @@ def initial_state(prm: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return fs, ist
 
 
-@njit(cache=True)
+@njit_cached
 def _normal(rng: np.random.Generator, sd: float) -> float:
     # PAPA's noise is zero: skip the draw so its stream is only used where it matters.
     if sd > 0.0:
@@ -154,12 +150,12 @@ def _normal(rng: np.random.Generator, sd: float) -> float:
     return 0.0
 
 
-@njit(cache=True)
+@njit_cached
 def _delay(i: int, prm: np.ndarray, rng: np.random.Generator) -> float:
     return max(0.0, prm[i, P_RT] + _normal(rng, prm[i, P_RT_SD]))
 
 
-@njit(cache=True)
+@njit_cached
 def _perceive(i: int, dt: float, fs: np.ndarray, prm: np.ndarray, rng: np.random.Generator) -> None:
     """Advance actor ``i``'s drive noise, an Ornstein-Uhlenbeck process (exact update)."""
     sd = prm[i, P_ETA_SD]
@@ -170,7 +166,7 @@ def _perceive(i: int, dt: float, fs: np.ndarray, prm: np.ndarray, rng: np.random
         )
 
 
-@njit(cache=True)
+@njit_cached
 def _decide(
     i: int,
     t: float,
@@ -239,7 +235,7 @@ def _decide(
         fs[i, F_GX], fs[i, F_GY] = fs[i, F_PASSX] - w[W_OX], fs[i, F_PASSY] - w[W_OY]
 
 
-@njit(cache=True)
+@njit_cached
 def _pickup_alpha(i: int, fs: np.ndarray, prm: np.ndarray, w: np.ndarray) -> float:
     """Actor ``i``'s pick-up drive (equation 6) from both hands' current distances to the disc."""
     c = 1 - i
@@ -256,12 +252,12 @@ def _pickup_alpha(i: int, fs: np.ndarray, prm: np.ndarray, w: np.ndarray) -> flo
     )
 
 
-@njit(cache=True)
+@njit_cached
 def _logistic(z: float) -> float:
     return 1.0 / (1.0 + math.exp(-z)) if z >= 0.0 else math.exp(z) / (1.0 + math.exp(z))
 
 
-@njit(cache=True)
+@njit_cached
 def _choose_picker(fs: np.ndarray, prm: np.ndarray, w: np.ndarray, rng: np.random.Generator) -> int:
     """Per-trial mode: both pick-up states integrate once from the hands at the disc's
     appearance (equations 5-6), and side A goes with probability logistic(kappa x_A)."""
@@ -273,7 +269,7 @@ def _choose_picker(fs: np.ndarray, prm: np.ndarray, w: np.ndarray, rng: np.rando
     return 0 if rng.random() < _logistic(prm[0, P_KAPPA] * fs[0, F_XPICK]) else 1
 
 
-@njit(cache=True)
+@njit_cached
 def _move(
     i: int,
     dt: float,
@@ -345,7 +341,7 @@ def _move(
         fs[i, F_V] = fs[i, F_DV] = fs[i, F_DPHI] = 0.0
 
 
-@njit(cache=True)
+@njit_cached
 def agent_update(
     i: int,
     t: float,
@@ -370,7 +366,7 @@ def agent_update(
     _move(i, dt, fs, ist, prm, task, rng)
 
 
-@njit(cache=True)
+@njit_cached
 def _pick_up(
     i: int,
     t: float,
@@ -413,7 +409,7 @@ def _pick_up(
     fs[c, F_READY] = t + _delay(c, prm, rng)
 
 
-@njit(cache=True)
+@njit_cached
 def _closest_on_segment(
     x0: float, y0: float, x1: float, y1: float, px: float, py: float
 ) -> tuple[float, float]:
@@ -424,7 +420,7 @@ def _closest_on_segment(
     return x0 + u * dx, y0 + u * dy
 
 
-@njit(cache=True)
+@njit_cached
 def _interact(
     t: float,
     fs: np.ndarray,
@@ -506,7 +502,7 @@ def _interact(
         ist[0, I_COMMITTED] = ist[1, I_COMMITTED] = 0
 
 
-@njit(cache=True)
+@njit_cached
 def run_block(
     prm: np.ndarray,
     targets: np.ndarray,
@@ -623,42 +619,3 @@ def run_block(
             ljit = task[T_LOG_JIT]
             step = task[T_LOG_DT]
             next_log += step * (1.0 + ljit * rng.uniform(-1.0, 1.0)) if ljit > 0.0 else step
-
-
-@njit(cache=True)
-def _model_probe() -> np.ndarray:
-    """Every inlined model function at fixed arguments (compiled and as Python)."""
-    out = np.empty(12)
-    out[0] = wrap_angle(4.0)
-    out[1] = heading_acceleration(0.5, 0.2, 0.1, 0.7, 12.0, 60.0, 0.4, 0.4)
-    out[2] = speed_acceleration(0.5, 1.0, 0.3, 2.8, 12.0, 35.0)
-    out[3] = decision_rate(0.3, 0.1)
-    out[4] = pass_drive(0.9, 0.56, 1.42, 4.0)
-    out[5] = pickup_drive(0.3, 0.55, 1.1, 0.7, 0.6, 0.9, 2.8)
-    out[6] = euler_decision(0.3, 0.1, 100, 0.01)
-    step = movement_step(
-        0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 1.0, 0.8, 0.0125, 2.8, 35, 12, 60, 12, 0.4, 0.4
-    )
-    out[7:12] = step[:5]
-    return out
-
-
-_COMPILED = (_model_probe, _normal, _delay, _perceive, _decide, _move, agent_update)
-_COMPILED += (_pick_up, _closest_on_segment, _interact, run_block)
-_fresh = False
-
-
-def ensure_fresh_cache() -> None:
-    """Recompile the kernel if numba's cache holds code of older model functions.
-
-    Runs once per process. A stale cache (``papa_analysis.model`` edited after the kernel was
-    cached) shows as a compiled probe that disagrees with the Python functions.
-    """
-    global _fresh
-    if _fresh:
-        return
-    python = getattr(_model_probe, "py_func", _model_probe)()
-    if not np.allclose(_model_probe(), python, rtol=1e-12, atol=1e-15):
-        for dispatcher in _COMPILED:
-            dispatcher.recompile()  # flushes the cached machine code too
-    _fresh = True

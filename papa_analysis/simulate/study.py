@@ -235,6 +235,8 @@ def simulate_study(
     root, entropy = _root_seed(seed)
     seeds = spawn_seeds(root, len(specs))
     work = [(sid, cond, s, config) for (sid, cond), s in zip(specs, seeds, strict=True)]
+    if executor is None:
+        _load_kernel(config)
     results = parallel_map(
         _simulate_task,
         work,
@@ -253,6 +255,18 @@ def _simulate_task(
     item: tuple[str, str, np.random.SeedSequence, StudyConfig],
 ) -> tuple[dict[str, pd.DataFrame], dict[str, Any]]:
     return _simulate(*item)
+
+
+def _load_kernel(config: StudyConfig) -> None:
+    """Compile the kernel, or load it from numba's cache, here and once.
+
+    The local worker processes are forked from this one and inherit the machine code;
+    otherwise each would load it again, or, with an empty cache, compile it again.
+    """
+    schedule = trial_schedule(
+        np.random.default_rng(0), config.geometry, config.protocol, 1, "random"
+    )
+    simulate_block(config.papa, config.papa, schedule, config, np.random.default_rng(0))
 
 
 def _check_condition(condition: str) -> None:
@@ -367,7 +381,6 @@ def simulate_block(
     log_holder = np.empty(cap, dtype=np.int8)
     rec = np.full((n, K.N_RECORD), np.nan)
     fs, ist = K.initial_state(prm)
-    K.ensure_fresh_cache()
     n_log, status = K.run_block(
         prm,
         targets,

@@ -177,11 +177,3 @@ def test_agents_and_humans_differ_in_noise():
     human = HumanPopulation().draw(np.random.default_rng(1), papa)
     assert papa.noise.drive_noise_sd == 0 and human.noise.drive_noise_sd > 0
     assert isinstance(human, ActorParams) and human.kind == "human"
-
-
-def test_compiled_model_functions_match_their_python_versions():
-    # the guard against a numba cache compiled from older papa_analysis.model code
-    from papa_analysis.simulate import kernel as K
-
-    K.ensure_fresh_cache()
-    np.testing.assert_allclose(K._model_probe(), K._model_probe.py_func(), rtol=1e-12)
