@@ -242,15 +242,11 @@ def _value_problems(
                 if spec.enum is not None
                 else f"text matching {spec.pattern!r}"
             )
+            bad = ~allowed & ~isna
+            # a text column as an object array takes seconds at millions of rows: only to quote
+            shown = values.to_numpy() if bad.any() else None
             problems.append(
-                row_problem(
-                    schema.name,
-                    file,
-                    spec.name,
-                    ~allowed & ~isna,
-                    values.to_numpy(),
-                    f"expected {what}",
-                )
+                row_problem(schema.name, file, spec.name, bad, shown, f"expected {what}")
             )
     if spec.type in ("number", "integer"):
         arr = values.to_numpy(dtype="float64", na_value=np.nan)

@@ -9,6 +9,7 @@ import tempfile
 from pathlib import Path
 from typing import Literal
 
+import numpy as np
 import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
@@ -113,8 +114,9 @@ def _write_tables(dataset: Dataset, folder: Path, fmt: str) -> dict[str, Resourc
         if name == "frames":
             (folder / "frames").mkdir()
             paths = []
-            ordered = df.sort_values(["session_id", *FRAME_ORDER], kind="stable")
-            for session, part in ordered.groupby("session_id", observed=True, sort=True):
+            for session, part in df.groupby("session_id", observed=True, sort=True):
+                if not _in_order(part, FRAME_ORDER):
+                    part = part.sort_values(FRAME_ORDER, kind="stable")
                 rel = f"frames/session_id={session}.{fmt}"
                 _write(part.reset_index(drop=True), folder / rel, fmt)
                 paths.append(rel)
@@ -126,9 +128,36 @@ def _write_tables(dataset: Dataset, folder: Path, fmt: str) -> dict[str, Resourc
     return resources
 
 
+def _in_order(df: pd.DataFrame, keys: list[str]) -> bool:
+    """Whether the rows are already sorted by ``keys`` as ``sort_values`` would sort them.
+
+    Simulated frames arrive in order; checking is linear, sorting millions of rows is not.
+    """
+    if len(df) < 2:
+        return True
+    decided = np.zeros(len(df) - 1, dtype=bool)  # an earlier key already increases here
+    for key in keys:
+        column = df[key]
+        if isinstance(column.dtype, pd.CategoricalDtype):
+            values = column.cat.codes.to_numpy()  # sort_values orders categories by code
+        elif column.hasnans or not pd.api.types.is_numeric_dtype(column.dtype):
+            return False  # missing values and text: leave the order to sort_values
+        else:
+            values = column.to_numpy()
+        step = np.diff(values)
+        if (step[~decided] < 0).any():
+            return False
+        decided |= step > 0
+    return True
+
+
 def _write(df: pd.DataFrame, path: Path, fmt: str) -> None:
     if fmt == "parquet":
-        pq.write_table(pa.Table.from_pandas(df, preserve_index=False), path)
+        table = pa.Table.from_pandas(df, preserve_index=False)
+        # Dictionary-encoding the (nearly all distinct) float columns only costs time: it
+        # tripled the write of a session's frames for a 3% smaller file.
+        coded = [f.name for f in table.schema if not pa.types.is_floating(f.type)]
+        pq.write_table(table, path, use_dictionary=coded)
     else:
         out = df.copy()
         for col in out.columns:

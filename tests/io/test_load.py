@@ -58,6 +58,23 @@ def test_round_trip_preserves_tables(tmp_path, fmt):
     assert back.meta == ds.meta
 
 
+def test_frames_are_stored_sorted_whatever_their_order_in_memory(tmp_path):
+    ds = load_dataset(EXAMPLE)
+    in_order = save_dataset(ds, tmp_path / "in-order")
+    # another order in which time still increases within each trial and point
+    by_point = ["point", "session_id", "block", "trial", "time"]
+    shuffled = ds.frames.sort_values(by_point, ascending=[False, False, True, False, True])
+    shuffled = shuffled.reset_index(drop=True)
+    ds_shuffled = type(ds)(**{**ds.tables(), "frames": shuffled}, meta=ds.meta)
+    out = save_dataset(ds_shuffled, tmp_path / "shuffled")
+    key = ["session_id", "block", "trial", "point", "time"]
+    for folder in (in_order, out):
+        frames = load_dataset(folder).frames
+        expected = frames.sort_values(key, kind="stable").reset_index(drop=True)
+        pd.testing.assert_frame_equal(frames, expected)
+    pd.testing.assert_frame_equal(load_dataset(out).frames, load_dataset(in_order).frames)
+
+
 def test_subset_of_sessions_and_columns(tmp_path):
     out = save_dataset(load_dataset(EXAMPLE), tmp_path / "pq")
     ds = load_dataset(out, sessions=["S02"], columns={"frames": ["x"]})
