@@ -1,7 +1,8 @@
 """Start-up time of the ``papa`` command, as a user meets it: each command in a fresh process.
 
-Prints the median wall time of several runs of each command beside the baseline measured in
-the same run, ``python -c pass`` (the interpreter's own start-up), and the target of issue 17:
+Prints the median wall and CPU time of several runs of each command beside the baseline
+measured in the same run, ``python -c pass`` (the interpreter's own start-up), and the wall
+time targets of issue 17 (for an idle 2-core machine):
 
 - ``papa --version``, ``papa --help`` and ``python -c "import papa_analysis"``: <= 0.3 s;
 - ``papa validate tests/data/example-dataset``: <= 1.5 s;
@@ -15,6 +16,7 @@ Run: ``.venv/bin/python benchmarks/bench_startup.py [--runs 7] [--simulate-runs 
 from __future__ import annotations
 
 import argparse
+import resource
 import statistics
 import subprocess
 import sys
@@ -26,14 +28,27 @@ ROOT = Path(__file__).resolve().parent.parent
 PAPA = str(Path(sys.executable).with_name("papa"))
 
 
-def wall(command: list[str], runs: int) -> float:
-    """Median wall time (s) of ``runs`` fresh-process runs of ``command``."""
-    times = []
+def timed(command: list[str], runs: int) -> tuple[float, float]:
+    """Median wall and CPU time (s) of ``runs`` fresh-process runs of ``command``.
+
+    CPU time is user + system of the process and its workers: on a busy machine it stays
+    close to what the command costs on an idle one, where wall time does not.
+    """
+    walls, cpus = [], []
     for _ in range(runs):
+        before = _children_cpu()
         start = time.perf_counter()
-        subprocess.run(command, cwd=ROOT, check=True, stdout=subprocess.DEVNULL)
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
+        done = subprocess.run(command, cwd=ROOT, capture_output=True, text=True)
+        walls.append(time.perf_counter() - start)
+        cpus.append(_children_cpu() - before)
+        if done.returncode != 0:
+            sys.exit(f"{' '.join(command)} failed:\n{done.stderr}")
+    return statistics.median(walls), statistics.median(cpus)
+
+
+def _children_cpu() -> float:
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
 
 
 def main() -> None:
@@ -44,12 +59,8 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         out = str(Path(tmp) / "study")
         simulate = [PAPA, "simulate", "--out", out, "--seed", "2019", "--jobs", "2"]
-        subprocess.run(  # warm numba's cache
-            [*simulate, "--hhi", "1", "--hai-deception", "1", "--hai-informed", "0"],
-            cwd=ROOT,
-            check=True,
-            stdout=subprocess.DEVNULL,
-        )
+        warm = [*simulate, "--hhi", "1", "--hai-deception", "1", "--hai-informed", "0"]
+        timed(warm, 1)  # fills numba's cache
         cases = [
             ("python -c pass", [sys.executable, "-c", "pass"], args.runs, None),
             ("papa --version", [PAPA, "--version"], args.runs, 0.3),
@@ -74,12 +85,14 @@ def main() -> None:
             ),
         ]
         baseline = None
-        print(f"{'command':44s} {'median wall':>11s} {'vs python':>10s} {'target':>8s}")
+        print(f"{'command':42s} {'wall':>9s} {'vs python':>9s} {'cpu':>9s} {'wall target':>11s}")
         for label, command, runs, target in cases:
-            seconds = wall(command, runs)
+            seconds, cpu = timed(command, runs)
             baseline = baseline or seconds
             goal = f"<= {target:g} s" if target is not None else "baseline"
-            print(f"{label:44s} {seconds:9.3f} s {seconds / baseline:9.1f}x {goal:>8s}")
+            print(
+                f"{label:42s} {seconds:7.3f} s {seconds / baseline:8.1f}x {cpu:7.3f} s {goal:>11s}"
+            )
 
 
 if __name__ == "__main__":
