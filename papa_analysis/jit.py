@@ -91,7 +91,8 @@ def source_key(module_file: str | Path) -> str:
     """SHA-256 of :func:`source_files` (their paths below the package and their bytes)."""
     digest = hashlib.sha256()
     for path in source_files(module_file):
-        digest.update(path.relative_to(ROOT).as_posix().encode() + b"\0")
+        name = path.relative_to(ROOT) if path.is_relative_to(ROOT) else path
+        digest.update(name.as_posix().encode() + b"\0")
         digest.update(path.read_bytes() + b"\0")
     return digest.hexdigest()
 
@@ -131,6 +132,8 @@ def _imported_files(path: Path) -> list[Path]:
 
 
 def _module_name(path: Path) -> str:
+    if not path.is_relative_to(ROOT):  # a script outside the package: no relative imports
+        return path.stem
     parts = path.relative_to(ROOT).with_suffix("").parts
     if parts[-1] == "__init__":
         parts = parts[:-1]
