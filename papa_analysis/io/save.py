@@ -6,6 +6,8 @@ import json
 import re
 import shutil
 import tempfile
+from collections import deque
+from concurrent.futures import Future, ThreadPoolExecutor
 from pathlib import Path
 from typing import Literal
 
@@ -112,20 +114,33 @@ def _write_tables(dataset: Dataset, folder: Path, fmt: str) -> dict[str, Resourc
         columns += [c for c in df.columns if c not in columns]
         df = df[columns]
         if name == "frames":
-            (folder / "frames").mkdir()
-            paths = []
-            for session, part in df.groupby("session_id", observed=True, sort=True):
-                if not _in_order(part, FRAME_ORDER):
-                    part = part.sort_values(FRAME_ORDER, kind="stable")
-                rel = f"frames/session_id={session}.{fmt}"
-                _write(part.reset_index(drop=True), folder / rel, fmt)
-                paths.append(rel)
-            resources[name] = Resource(name, tuple(paths), fmt)
+            resources[name] = Resource(name, _write_frames(df, folder, fmt), fmt)
         else:
             rel = f"{name}.{fmt}"
             _write(df.reset_index(drop=True), folder / rel, fmt)
             resources[name] = Resource(name, (rel,), fmt)
     return resources
+
+
+def _write_frames(df: pd.DataFrame, folder: Path, fmt: str) -> tuple[str, ...]:
+    """One file per session, sorted by ``FRAME_ORDER``; returns their relative paths."""
+    (folder / "frames").mkdir()
+    paths = []
+    # Parquet encoding releases the GIL: two sessions are written at a time, and no more
+    # are held in memory at once.
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        writing: deque[Future[None]] = deque()
+        for session, part in df.groupby("session_id", observed=True, sort=True):
+            if not _in_order(part, FRAME_ORDER):
+                part = part.sort_values(FRAME_ORDER, kind="stable")
+            rel = f"frames/session_id={session}.{fmt}"
+            writing.append(pool.submit(_write, part.reset_index(drop=True), folder / rel, fmt))
+            paths.append(rel)
+            if len(writing) == 2:
+                writing.popleft().result()
+        for future in writing:
+            future.result()
+    return tuple(paths)
 
 
 def _in_order(df: pd.DataFrame, keys: list[str]) -> bool:
