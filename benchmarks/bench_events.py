@@ -155,7 +155,7 @@ def main() -> None:
     parser.add_argument("--sessions", type=int, default=2, help="sessions per condition")
     args = parser.parse_args()
     n = args.sessions
-    ds = simulate_study(n_hhi=n, n_deception=n, n_informed=n, seed=1, jobs=1)
+    ds = simulate_study(n_hhi=n, n_deception=n, n_informed=n, random_state=1, jobs=1)
     print(f"simulated {len(ds.trials)} trials, {len(ds.frames):,} frame rows")
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)

@@ -160,7 +160,9 @@ def simulated_pickups(truth: dict[str, float], seed: np.random.SeedSequence) -> 
         papa=papa_actor(decision=DecisionParams(sigma_pickup=truth["sigma"])),
     )
     entropy = int(seed.generate_state(1)[0])
-    ds = simulate_study(n_hhi=10, n_deception=0, n_informed=0, seed=entropy, config=config, jobs=1)
+    ds = simulate_study(
+        n_hhi=10, n_deception=0, n_informed=0, random_state=entropy, config=config, jobs=1
+    )
     return pickup_decisions(ds)
 
 
@@ -174,7 +176,7 @@ def main() -> None:
     args = parser.parse_args()
     t_start = time.perf_counter()
     t0 = time.perf_counter()
-    ds = simulate_study(seed=SEED, jobs=JOBS)
+    ds = simulate_study(random_state=SEED, jobs=JOBS)
     print(f"simulated the default study in {time.perf_counter() - t0:.1f} s")
     pickups, passes = speed(ds)
 
@@ -192,7 +194,7 @@ def main() -> None:
         decision="pickup",
         n_replicates=args.replicates,
         fit_options={**fast, "delta": "exponent"},
-        seed=SEED,
+        random_state=SEED,
         jobs=JOBS,
     )
     report(f"pick-up recovery on the HHI covariates ({time.perf_counter() - t0:.0f} s)", pick)
@@ -209,7 +211,7 @@ def main() -> None:
         decision="pass",
         n_replicates=max(args.replicates // 2, 5),
         fit_options=fast,
-        seed=SEED,
+        random_state=SEED,
         jobs=JOBS,
     )
     report(f"pass recovery on the HHI covariates ({time.perf_counter() - t0:.0f} s)", pas)
@@ -223,7 +225,7 @@ def main() -> None:
         decision="pickup",
         n_replicates=args.whole_study,
         fit_options={**fast, "params": humans},
-        seed=SEED,
+        random_state=SEED,
         jobs=JOBS,
     )
     report(

@@ -22,14 +22,14 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=2019)
     args = parser.parse_args()
     start = time.perf_counter()
-    simulated = ensure_default_study(args.data, seed=args.seed)
+    simulated = ensure_default_study(args.data, random_state=args.seed)
     t_sim = time.perf_counter() - start
     start = time.perf_counter()
     load_dataset(args.data)
     t_load = time.perf_counter() - start
     with tempfile.TemporaryDirectory() as out:
         start = time.perf_counter()
-        result = report_dataset(args.data, Path(out), seed=args.seed, progress=False)
+        result = report_dataset(args.data, Path(out), random_state=args.seed, progress=False)
         t_report = time.perf_counter() - start
     print(f"simulate default study: {t_sim:6.1f} s ({'simulated' if simulated else 'cached'})")
     for row in result.timings.itertuples():

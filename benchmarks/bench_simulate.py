@@ -97,9 +97,11 @@ def main() -> None:
     print(f"  speed-up           {compiled / python:14,.0f} x      target >= 1,000,000/s/core")
 
     config = StudyConfig()
-    simulate_study(n_hhi=1, n_deception=1, n_informed=0, seed=1, jobs=2)  # load/compile cache
+    simulate_study(
+        n_hhi=1, n_deception=1, n_informed=0, random_state=1, jobs=2
+    )  # load/compile cache
     start = time.perf_counter()
-    ds = simulate_study(seed=2019, config=config, jobs=2)
+    ds = simulate_study(random_state=2019, config=config, jobs=2)
     wall = time.perf_counter() - start
     g = ds.frames.groupby(["session_id", "block"], observed=True)["time"]
     simulated_s = float((g.max() - g.min()).sum())

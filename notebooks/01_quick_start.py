@@ -25,7 +25,7 @@
 #
 # **Settings.** The study here is tiny: one session per condition and two blocks of 20
 # trials, so that it runs in seconds. The paper's design is 10 sessions per condition and
-# two blocks of 150 trials each. That is `simulate_study(seed=SEED, jobs=None)`, which uses
+# two blocks of 150 trials each. That is `simulate_study(random_state=SEED, jobs=None)`, which uses
 # every core, takes about ten seconds on two, and gives 8 million rows of frames.
 
 # %%
@@ -56,7 +56,7 @@ ds = simulate_study(
     n_hhi=SESSIONS_PER_CONDITION,
     n_deception=SESSIONS_PER_CONDITION,
     n_informed=SESSIONS_PER_CONDITION,
-    seed=SEED,
+    random_state=SEED,
     config=config,
     jobs=1,
 )
@@ -143,7 +143,7 @@ trial = ds.frames.query(
 )
 
 fig, ax = plt.subplots(figsize=(8, 4.5))
-draw_layout(ax, ds.geometry)
+draw_layout(ds.geometry, ax=ax)
 for point, track in trial.groupby("point"):
     ax.plot(track["x"], track["y"], label=point, lw=2.5 if point == "disc" else 1)
 ax.legend(loc="upper left")

@@ -63,7 +63,7 @@ ds = simulate_study(
     n_hhi=N_PAIRS,
     n_deception=0,
     n_informed=0,
-    seed=SEED,
+    random_state=SEED,
     config=StudyConfig(protocol=Protocol(n_blocks=2, n_trials=TRIALS_PER_BLOCK)),
     jobs=1,
 )

@@ -26,7 +26,7 @@
 #
 # **Settings.** Four simulated HHI pairs with two blocks of 60 trials each. The paper had
 # 10 pairs with two blocks of 150 trials: use `simulate_study(n_hhi=10, n_deception=0,
-# n_informed=0, seed=SEED, jobs=None)` or `load_dataset(...)` on your own data. Then set
+# n_informed=0, random_state=SEED, jobs=None)` or `load_dataset(...)` on your own data. Then set
 # `N_REFS = 100`, the paper's number of reference sets for the gap statistic.
 
 # %%
@@ -54,7 +54,7 @@ ds = simulate_study(
     n_hhi=N_PAIRS,
     n_deception=0,
     n_informed=0,
-    seed=SEED,
+    random_state=SEED,
     config=StudyConfig(protocol=Protocol(n_blocks=2, n_trials=TRIALS_PER_BLOCK)),
     jobs=1,
 )
@@ -87,7 +87,7 @@ one = one[one["trial"] == trial]
 frames = ds.frames.query("session_id == 'hhi01' and block == 1 and trial == @trial")
 
 fig, ax = plt.subplots(figsize=(8, 4.5))
-draw_layout(ax, ds.geometry)
+draw_layout(ds.geometry, ax=ax)
 for row in one.itertuples():
     hand = frames[
         (frames["point"] == f"hand_{row.side}") & frames["time"].between(row.t_start, row.t_end)
@@ -187,7 +187,7 @@ plt.show()
 # %%
 passes = ds.trials[ds.trials["passed"].fillna(False)]
 fig, ax = plt.subplots(figsize=(8, 4.5))
-draw_layout(ax, ds.geometry)
+draw_layout(ds.geometry, ax=ax)
 for side, rows in passes.groupby("pickup_side"):
     ax.scatter(rows["release_x"], rows["release_y"], s=8, alpha=0.5, label=f"passed by {side}")
 centres = clusters.centres

@@ -100,7 +100,7 @@ check.by_field[["field", "kind", "n_trials", "agreement"]]
 # %%
 first = unity.frames.query("session_id == 'S01' and block == 1 and trial == 1")
 fig, ax = plt.subplots(figsize=(8, 4.5))
-draw_layout(ax, unity.geometry)
+draw_layout(unity.geometry, ax=ax)
 for point, track in first.groupby("point"):
     ax.plot(track["x"], track["y"], label=point)
 ax.legend(loc="upper left")
@@ -120,7 +120,7 @@ study = simulate_study(
     n_hhi=4,
     n_deception=0,
     n_informed=0,
-    seed=SEED,
+    random_state=SEED,
     config=StudyConfig(protocol=Protocol(n_blocks=2, n_trials=60)),
     jobs=1,
 )
@@ -306,7 +306,7 @@ recovery = parameter_recovery(
     decision="pickup",
     n_replicates=N_REPLICATES,
     fit_options={"cv_folds": 0},
-    seed=SEED,
+    random_state=SEED,
 )
 recovery.summary.query("parameter == 'sigma'")[["true", "median", "relative_bias", "coverage"]]
 

@@ -126,7 +126,7 @@ plt.show()
 
 # %%
 config = StudyConfig(protocol=Protocol(n_blocks=1, n_trials=5))
-session = simulate_session("demo", "HAI-informed", seed=3, config=config)
+session = simulate_session("demo", "HAI-informed", random_state=3, config=config)
 trials = session.trials
 print(trials[["trial", "color", "pickup_side", "passed", "outcome"]].to_string(index=False))
 passed = trials[trials["passed"].fillna(False)]
@@ -138,7 +138,7 @@ wide = frames.pivot_table(index="time", columns="point", values=["x", "y"])
 times = wide.index[np.linspace(0, len(wide) - 1, 8).astype(int)]
 fig, axes = plt.subplots(2, 4, figsize=(16, 5), constrained_layout=True)
 for ax, t in zip(axes.flat, times, strict=True):
-    draw_layout(ax, session.geometry)
+    draw_layout(session.geometry, ax=ax)
     now = wide.loc[t]
     path = wide.loc[:t]
     ax.plot(path[("x", "disc")], path[("y", "disc")], "k-", lw=1)

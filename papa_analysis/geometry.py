@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from papa_analysis.errors import InputError
+from papa_analysis.inputs import is_finite_number
 
 TARGET_COLORS: tuple[str, ...] = ("M", "Y", "G", "B", "R")
 SIDES: tuple[str, ...] = ("A", "B")
@@ -99,7 +100,7 @@ class TaskGeometry:
         problems = []
         for name in ("table_length_m", "table_width_m", "disc_radius_m", "hand_radius_m"):
             value = getattr(self, name)
-            if not (isinstance(value, int | float) and np.isfinite(value) and value > 0):
+            if not (is_finite_number(value) and value > 0):
                 problems.append(f"{name} must be a positive number, got {value!r}")
         for name in ("appearance_x_m", "appearance_y_m"):
             low, high = getattr(self, name)

@@ -3,8 +3,8 @@
 ``parallel_map`` runs a picklable function over items in local worker processes, or on any
 object with the ``concurrent.futures.Executor`` interface — a ``dask.distributed.Client``
 qualifies — and always returns results in input order, so the outcome never depends on the
-number of workers. ``spawn_seeds`` derives independent random streams from one seed, one per
-task, for the same reason.
+number of workers. ``spawn_seeds`` derives independent random streams from one
+``random_state``, one per task, for the same reason.
 """
 
 from __future__ import annotations
@@ -18,6 +18,7 @@ import numpy as np
 from tqdm.auto import tqdm
 
 from papa_analysis.errors import InputError
+from papa_analysis.inputs import RandomState, check_integer, seed_sequence
 
 T = TypeVar("T")
 R = TypeVar("R")
@@ -31,20 +32,22 @@ def default_jobs() -> int:
         return os.cpu_count() or 1
 
 
-def spawn_seeds(seed: int | np.random.SeedSequence | None, n: int) -> list[np.random.SeedSequence]:
-    """Return ``n`` independent seed sequences derived from ``seed``.
+def spawn_seeds(random_state: RandomState, n: int) -> list[np.random.SeedSequence]:
+    """Return ``n`` independent seed sequences derived from ``random_state``.
 
     Parameters
     ----------
-    seed : int, SeedSequence or None
-        The root seed. ``None`` draws fresh entropy (not reproducible).
+    random_state : int, numpy.random.Generator, SeedSequence or None
+        The root, converted by :func:`papa_analysis.inputs.seed_sequence`: an int or a
+        SeedSequence always gives the same children; a Generator is advanced by one draw,
+        which seeds the root; ``None`` draws fresh entropy (not reproducible).
     n : int
         How many child streams.
 
     Returns
     -------
     list of numpy.random.SeedSequence
-        Child ``i`` depends only on ``seed`` and ``i``.
+        Child ``i`` depends only on ``random_state`` and ``i``.
 
     Examples
     --------
@@ -52,10 +55,8 @@ def spawn_seeds(seed: int | np.random.SeedSequence | None, n: int) -> list[np.ra
     >>> bool(np.random.default_rng(a).integers(10**6) != np.random.default_rng(b).integers(10**6))
     True
     """
-    if n < 0:
-        raise InputError(f"spawn_seeds: n must be >= 0, got {n}")
-    root = seed if isinstance(seed, np.random.SeedSequence) else np.random.SeedSequence(seed)
-    return root.spawn(n)
+    n = check_integer(n, "spawn_seeds: n", minimum=0)
+    return seed_sequence(random_state).spawn(n)
 
 
 def parallel_map(

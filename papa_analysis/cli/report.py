@@ -37,9 +37,11 @@ def run(args: argparse.Namespace) -> int:
     from papa_analysis.report.study import ensure_default_study, report_dataset
 
     if args.simulate_default:
-        made = ensure_default_study(args.data, seed=args.seed, jobs=args.jobs)
+        made = ensure_default_study(args.data, random_state=args.seed, jobs=args.jobs)
         print(f"{'simulated' if made else 'reusing cached'} default study in {args.data}")
-    result = report_dataset(args.data, args.out, seed=args.seed, jobs=args.jobs)
+    result = report_dataset(
+        args.data, args.out, random_state=args.seed, jobs=args.jobs, progress=True
+    )
     index = Path(result.out) / "index.html"
     print(f"report written to {index}")
     timing = ", ".join(f"{r.stage} {r.seconds:.1f} s" for r in result.timings.itertuples())

@@ -77,7 +77,7 @@ def run(args: argparse.Namespace) -> int:
         n_hhi=args.hhi,
         n_deception=args.hai_deception,
         n_informed=args.hai_informed,
-        seed=args.seed,
+        random_state=args.seed,
         config=config,
         jobs=args.jobs,
         progress=True,

@@ -26,6 +26,13 @@ import pandas as pd
 
 from papa_analysis.clustering.kmeans import as_point_array, batch_kmeans, check_n_init
 from papa_analysis.errors import InputError, NotIdentifiableError
+from papa_analysis.inputs import (
+    RandomState,
+    check_integer,
+    check_random_state,
+    is_finite_number,
+    require_columns,
+)
 
 REFERENCES: tuple[str, ...] = ("pca", "original")
 #: The k-selection rules of R ``cluster::maxSE``.
@@ -41,7 +48,7 @@ def gap_statistic(
     reference: str = "pca",
     d_power: float = 2,
     n_init: int = 10,
-    random_state: int | np.random.Generator | None = None,
+    random_state: RandomState = None,
 ) -> pd.DataFrame:
     """Gap statistic for ``k = 1 .. k_max`` k-means clusters of the points ``X``.
 
@@ -103,16 +110,16 @@ def gap_statistic(
     2
     """
     x = as_point_array(X, "gap_statistic: X")
-    _check_int(k_max, "k_max", 1)
-    _check_int(n_refs, "n_refs", 2)
+    check_integer(k_max, "gap_statistic: k_max", minimum=1)
+    check_integer(n_refs, "gap_statistic: n_refs", minimum=2)
     check_n_init(n_init, "gap_statistic")
     if reference not in REFERENCES:
         raise InputError(
             f"gap_statistic: reference must be one of {list(REFERENCES)}, got {reference!r}"
         )
-    if not (isinstance(d_power, int | float) and np.isfinite(d_power) and d_power > 0):
+    if not (is_finite_number(d_power) and d_power > 0):
         raise InputError(f"gap_statistic: d_power must be a positive number, got {d_power!r}")
-    rng = np.random.default_rng(random_state)
+    rng = check_random_state(random_state)
     n_distinct = len(np.unique(x, axis=0))
     ks = np.arange(1, k_max + 1)
     defined = [int(k) for k in ks if k < n_distinct]
@@ -144,7 +151,7 @@ def gap_statistic(
 
 
 def max_se(
-    f: npt.ArrayLike, se: npt.ArrayLike, method: str = "firstSEmax", se_factor: float = 1
+    f: npt.ArrayLike, se: npt.ArrayLike, rule: str = "firstSEmax", se_factor: float = 1
 ) -> int:
     """Position (1-based ``k``) of the maximum of ``f`` under a 1-SE rule, as R ``maxSE``.
 
@@ -154,8 +161,8 @@ def max_se(
         Values (gaps) for k = 1 .. K.
     se : array_like, length K
         Their standard errors (``s_k``), >= 0.
-    method : str, default "firstSEmax"
-        One of :data:`RULES`, with ``s = se_factor * se``:
+    rule : str, default "firstSEmax"
+        One of :data:`RULES` (R's ``method``), with ``s = se_factor * se``:
 
         - ``globalmax``: the first k of the largest ``f``.
         - ``firstmax``: the first local maximum, the smallest k with ``f[k+1] <= f[k]``
@@ -175,7 +182,7 @@ def max_se(
     ------
     InputError
         If the lengths differ, a value is not finite, ``se < 0``, ``se_factor < 0`` or the
-        method is unknown.
+        rule is unknown.
 
     References
     ----------
@@ -199,22 +206,19 @@ def max_se(
         raise InputError(f"max_se: f and se must be finite, got f={fv.tolist()}, se={sv.tolist()}")
     if (sv < 0).any():
         raise InputError(f"max_se: se must be >= 0, got {sv.tolist()}")
-    if not (np.isfinite(se_factor) and se_factor >= 0):
-        raise InputError(f"max_se: se_factor must be >= 0, got {se_factor!r}")
-    if method not in RULES:
-        raise InputError(f"max_se: method must be one of {list(RULES)}, got {method!r}")
+    _check_rule(rule, se_factor, "max_se")
     s = se_factor * sv
     n_k = fv.size
-    if method == "globalmax":
+    if rule == "globalmax":
         return int(np.argmax(fv)) + 1
-    if method == "Tibs2001SEmax":
+    if rule == "Tibs2001SEmax":
         ok = fv[:-1] >= fv[1:] - s[1:]
         return int(np.argmax(ok)) + 1 if ok.any() else n_k
     decreasing = np.diff(fv) <= 0
     first = int(np.argmax(decreasing)) + 1 if decreasing.any() else n_k
-    if method == "firstmax":
+    if rule == "firstmax":
         return first
-    peak = first if method == "firstSEmax" else int(np.argmax(fv)) + 1
+    peak = first if rule == "firstSEmax" else int(np.argmax(fv)) + 1
     within = fv[: peak - 1] >= fv[peak - 1] - s[peak - 1]
     return int(np.argmax(within)) + 1 if within.any() else peak
 
@@ -240,7 +244,8 @@ def choose_k(gaps: pd.DataFrame, rule: str = "globalmax", se_factor: float = 1) 
     Raises
     ------
     InputError
-        If columns are missing, ``k`` repeats, or the defined rows are not ``k = 1 .. m``.
+        If ``rule`` is unknown, ``se_factor < 0``, columns are missing, ``k`` repeats, or the
+        defined rows are not ``k = 1 .. m``.
     NotIdentifiableError
         If no row has a defined gap (e.g. one point, or all points identical).
 
@@ -250,13 +255,8 @@ def choose_k(gaps: pd.DataFrame, rule: str = "globalmax", se_factor: float = 1) 
     >>> choose_k(g), choose_k(g, "Tibs2001SEmax")
     (2, 2)
     """
-    if not isinstance(gaps, pd.DataFrame):
-        raise InputError(f"choose_k: gaps must be a DataFrame, got {type(gaps).__name__}")
-    missing = [c for c in ("k", "gap", "s_k") if c not in gaps.columns]
-    if missing:
-        raise InputError(
-            f"choose_k: gaps lacks columns {missing}; pass the output of gap_statistic"
-        )
+    _check_rule(rule, se_factor, "choose_k")
+    require_columns(gaps, "choose_k: gaps (pass the output of gap_statistic)", ["k", "gap", "s_k"])
     if gaps["k"].duplicated().any():
         raise InputError(
             "choose_k: gaps has repeated k values; pass the rows of one point set "
@@ -277,9 +277,12 @@ def choose_k(gaps: pd.DataFrame, rule: str = "globalmax", se_factor: float = 1) 
     return max_se(defined["gap"], defined["s_k"], rule, se_factor)
 
 
-def _check_int(value: int, name: str, minimum: int) -> None:
-    if not (isinstance(value, int | np.integer) and value >= minimum):
-        raise InputError(f"gap_statistic: {name} must be an integer >= {minimum}, got {value!r}")
+def _check_rule(rule: str, se_factor: float, where: str) -> None:
+    """Refuse an unknown rule or a negative factor, naming the caller's own arguments."""
+    if rule not in RULES:
+        raise InputError(f"{where}: rule must be one of {list(RULES)}, got {rule!r}")
+    if not (is_finite_number(se_factor) and se_factor >= 0):
+        raise InputError(f"{where}: se_factor must be a number >= 0, got {se_factor!r}")
 
 
 def _undefined_note(k: int, n_distinct: int) -> str:

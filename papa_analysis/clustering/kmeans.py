@@ -22,6 +22,7 @@ import numpy as np
 import numpy.typing as npt
 
 from papa_analysis.errors import InputError
+from papa_analysis.inputs import RandomState, check_integer, check_random_state, is_integer
 
 #: Lloyd iterations before giving up on a start that still changes assignments.
 MAX_ITER = 100
@@ -101,7 +102,7 @@ def kmeans(
     k: int,
     *,
     n_init: int = 10,
-    random_state: int | np.random.Generator | None = None,
+    random_state: RandomState = None,
 ) -> KMeansFit:
     """Fit k-means to one point set (best of ``n_init`` k-means++ starts).
 
@@ -113,7 +114,7 @@ def kmeans(
         Number of clusters, at most the number of distinct points.
     n_init : int, default 10
         Starts; the one with the smallest SSE is kept.
-    random_state : int, numpy.random.Generator or None
+    random_state : int, numpy.random.Generator, SeedSequence or None
         Seed of the starts.
 
     Returns
@@ -135,13 +136,13 @@ def kmeans(
     """
     x = as_point_array(points, "kmeans: points")
     n_distinct = len(np.unique(x, axis=0))
-    if not (isinstance(k, int | np.integer) and 1 <= k <= n_distinct):
+    if not (is_integer(k) and 1 <= k <= n_distinct):
         raise InputError(
             f"kmeans: k must be an integer between 1 and the number of distinct points "
             f"({n_distinct}), got {k!r}"
         )
     check_n_init(n_init, "kmeans")
-    return batch_kmeans(x[None], int(k), n_init=n_init, rng=np.random.default_rng(random_state))
+    return batch_kmeans(x[None], int(k), n_init=n_init, rng=check_random_state(random_state))
 
 
 def as_point_array(points: npt.ArrayLike, what: str) -> npt.NDArray[np.float64]:
@@ -207,8 +208,7 @@ def check_n_init(n_init: int, where: str) -> None:
     --------
     >>> check_n_init(10, "kmeans")
     """
-    if not (isinstance(n_init, int | np.integer) and n_init >= 1):
-        raise InputError(f"{where}: n_init must be an integer >= 1, got {n_init!r}")
+    check_integer(n_init, f"{where}: n_init", minimum=1)
 
 
 def _sq_dist(points: np.ndarray, centres: np.ndarray) -> np.ndarray:

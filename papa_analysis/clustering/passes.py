@@ -14,6 +14,7 @@ released the disc) and its location ``(release_x, release_y)``.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -22,6 +23,7 @@ from papa_analysis.clustering.gap import RULES, choose_k, gap_statistic
 from papa_analysis.clustering.kmeans import check_n_init, kmeans
 from papa_analysis.errors import InputError, NotIdentifiableError
 from papa_analysis.geometry import SIDES, TaskGeometry
+from papa_analysis.inputs import RandomState, is_integer, require_columns
 from papa_analysis.parallel import parallel_map, spawn_seeds
 
 _TRIAL_COLUMNS = ("session_id", "block", "trial", "passed", "pickup_side", "release_x", "release_y")
@@ -69,10 +71,10 @@ def pass_location_clusters(
     reference: str = "pca",
     rule: str = "globalmax",
     n_init: int = 10,
-    random_state: int | np.random.Generator | None = None,
-    jobs: int | None = None,
-    executor: object | None = None,
-    progress: bool = True,
+    random_state: RandomState = None,
+    jobs: int | None = 1,
+    executor: Any = None,
+    progress: bool = False,
 ) -> PassClusters:
     """Gap statistic and cluster centres of the pass locations of every pair and side.
 
@@ -100,13 +102,12 @@ def pass_location_clusters(
         Rule whose k the centres use (the paper: the largest gap).
     n_init : int, default 10
         k-means starts.
-    random_state : int, numpy.random.Generator or None
+    random_state : int, numpy.random.Generator, SeedSequence or None
         Root seed; group i (in (session_id, side) order) gets child stream i of
         :func:`~papa_analysis.parallel.spawn_seeds`, so results do not depend on ``jobs``.
-    jobs, executor :
-        Passed to :func:`~papa_analysis.parallel.parallel_map`.
-    progress : bool, default True
-        Show a progress bar.
+    jobs, executor, progress : optional
+        As :func:`~papa_analysis.parallel.parallel_map`, over groups; ``progress`` shows a
+        bar.
 
     Returns
     -------
@@ -131,19 +132,18 @@ def pass_location_clusters(
     ...     "session_id": "S01", "block": 1, "trial": np.arange(1, 21), "passed": True,
     ...     "pickup_side": "A", "release_x": rng.normal(0.3, 0.03, 20),
     ...     "release_y": rng.normal(0.6, 0.03, 20)})
-    >>> res = pass_location_clusters(trials, n_refs=20, random_state=1, jobs=1,
-    ...                              progress=False)
+    >>> res = pass_location_clusters(trials, n_refs=20, random_state=1)
     >>> res.choice[["session_id", "side", "n_passes", "k_globalmax"]].to_string(index=False)
     'session_id side  n_passes  k_globalmax\\n       S01    A        20            1'
     """
     if rule not in RULES:
         raise InputError(f"pass_location_clusters: rule must be one of {list(RULES)}, got {rule!r}")
-    if not (isinstance(k_max, int | np.integer) and k_max >= 1):
+    if not (is_integer(k_max) and k_max >= 1):
         raise InputError(f"pass_location_clusters: k_max must be an integer >= 1, got {k_max!r}")
     check_n_init(n_init, "pass_location_clusters")
     if min_passes is None:
         min_passes = int(k_max) + 1
-    if not (isinstance(min_passes, int | np.integer) and min_passes >= 1):
+    if not (is_integer(min_passes) and min_passes >= 1):
         raise InputError(
             f"pass_location_clusters: min_passes must be an integer >= 1, got {min_passes!r}"
         )
@@ -152,7 +152,7 @@ def pass_location_clusters(
         (str(sid), str(side), g[["x", "y"]].to_numpy())
         for (sid, side), g in passes.groupby(["session_id", "side"], sort=True)
     ]
-    seeds = spawn_seeds(_root_seed(random_state), len(groups))
+    seeds = spawn_seeds(random_state, len(groups))
     work = [
         (pts, seed, k_max, n_refs, reference, n_init, rule)
         for (_, _, pts), seed in zip(groups, seeds, strict=True)
@@ -213,7 +213,7 @@ def figure4_data(gaps: pd.DataFrame) -> pd.DataFrame:
     >>> figure4_data(g)["mean_gap"].round(3).tolist()
     [0.6, 0.2]
     """
-    _require(gaps, ("side", "k", "gap"), "figure4_data: gaps")
+    require_columns(gaps, "figure4_data: gaps", ("side", "k", "gap"))
     defined = gaps[np.isfinite(gaps["gap"].astype(float))]
     out = (
         defined.groupby(["side", "k"], sort=True)["gap"]
@@ -342,10 +342,10 @@ def _analyse_group(
 
 def _passes(trials: pd.DataFrame, blocks: pd.DataFrame | None, where: str) -> pd.DataFrame:
     """Passes as ``session_id, block, trial, side, x, y``, after checking the inputs."""
-    _require(trials, _TRIAL_COLUMNS, f"{where}: trials")
+    require_columns(trials, f"{where}: trials", _TRIAL_COLUMNS)
     passed = _as_bool(trials["passed"], f"{where}: trials")
     if blocks is not None:
-        _require(blocks, ("session_id", "block", "phase"), f"{where}: blocks")
+        require_columns(blocks, f"{where}: blocks", ("session_id", "block", "phase"))
         keyed = trials[["session_id", "block"]].merge(
             blocks[["session_id", "block", "phase"]], on=["session_id", "block"], how="left"
         )
@@ -391,22 +391,6 @@ def _as_bool(column: pd.Series, where: str) -> np.ndarray:
             f"{where}: column 'passed' must be boolean (true/false/missing), got values {list(odd)}"
         ) from None
     return values.fillna(False).to_numpy(dtype=bool)
-
-
-def _require(table: pd.DataFrame, columns: tuple[str, ...], what: str) -> None:
-    if not isinstance(table, pd.DataFrame):
-        raise InputError(f"{what} must be a pandas DataFrame, got {type(table).__name__}")
-    missing = [c for c in columns if c not in table.columns]
-    if missing:
-        raise InputError(f"{what} lacks columns {missing}")
-
-
-def _root_seed(
-    random_state: int | np.random.Generator | None,
-) -> int | np.random.SeedSequence | None:
-    if isinstance(random_state, np.random.Generator):
-        return np.random.SeedSequence(int(random_state.integers(2**63)))
-    return random_state
 
 
 def _frame(tables: list[pd.DataFrame], keys: list[str], columns: list[str]) -> pd.DataFrame:

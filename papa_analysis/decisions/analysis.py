@@ -26,6 +26,7 @@ from papa_analysis.decisions.datasets import (
 )
 from papa_analysis.decisions.elimination import eliminate_attributes
 from papa_analysis.errors import InputError
+from papa_analysis.inputs import RandomState
 
 #: The paper's results (section 2.2.1): rows, cross-validated accuracy and the attributes
 #: the final tree used.
@@ -96,11 +97,12 @@ def decision_tree_analysis(
     *,
     min_num_obj: int = 50,
     n_folds: int = 10,
-    random_state: int | np.random.Generator = 1,
+    random_state: RandomState = 1,
     threshold: float = 0.03,
     conditions: Sequence[str] | None = ("HHI",),
     attributes: Sequence[str] | None = None,
     jobs: int | None = 1,
+    executor: Any = None,
     progress: bool = False,
 ) -> DecisionTreeAnalysis:
     """Run the study's C4.5 analysis of one decision.
@@ -117,18 +119,17 @@ def decision_tree_analysis(
         C4.5's minimum node size (J48 ``-M``; the study: 50).
     n_folds : int
         Cross-validation folds (the study: 10).
-    random_state : int or numpy.random.Generator
-        Seed of the (Weka) fold assignment.
+    random_state : int, numpy.random.Generator, SeedSequence or None, default 1
+        Seed of the (Weka) fold assignment (Weka's default ``-s 1``).
     threshold : float
         Smallest change of CV accuracy that keeps an attribute (0.03 = 3 points).
     conditions : sequence of str, optional
         With a dataset: the conditions analysed (default HHI, the paper's data; None: all).
     attributes : sequence of str, optional
         Candidate attributes (default every candidate of the decision).
-    jobs : int, optional
-        Worker processes for the removals tried in each round.
-    progress : bool
-        Show a progress bar over each round's removals.
+    jobs, executor, progress : optional
+        As :func:`papa_analysis.parallel.parallel_map`, over the removals tried in each
+        round; ``progress`` shows a bar.
 
     Returns
     -------
@@ -178,7 +179,8 @@ def decision_tree_analysis(
         n_folds=n_folds,
         random_state=random_state,
         jobs=jobs,
-        progress=f"{decision} attributes" if progress else None,
+        executor=executor,
+        progress=progress,
     )
     described = {**PICKUP_ATTRIBUTES, **PASS_ATTRIBUTES}
     used = set() if result.tree is None else set(result.tree.used_features_)

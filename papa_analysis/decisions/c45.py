@@ -32,7 +32,7 @@ from papa_analysis.decisions._prune import Pruner
 from papa_analysis.decisions._split import SplitContext
 from papa_analysis.decisions._tree import accumulate_probabilities, grow
 from papa_analysis.errors import InputError
-from papa_analysis.scalars import is_finite_number, is_integer
+from papa_analysis.inputs import is_finite_number, is_integer
 
 # Tree walks recurse once per level; a chain-like tree on many rows can be deep.
 _RECURSION_LIMIT = 20_000

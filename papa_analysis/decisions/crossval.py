@@ -20,8 +20,8 @@ import pandas as pd
 from sklearn.base import clone
 
 from papa_analysis.errors import InputError
+from papa_analysis.inputs import RandomState, check_integer, check_random_state, is_integer
 from papa_analysis.parallel import parallel_map
-from papa_analysis.scalars import is_integer
 
 _MULTIPLIER = 0x5DEECE66D
 _MASK = (1 << 48) - 1
@@ -90,7 +90,9 @@ def _group_by_class(order: list[int], y: np.ndarray) -> None:
         index += 1
 
 
-def weka_folds(y: np.ndarray, n_folds: int, seed: int) -> list[tuple[np.ndarray, np.ndarray]]:
+def weka_folds(
+    y: np.ndarray, n_folds: int, random_state: RandomState = 1
+) -> list[tuple[np.ndarray, np.ndarray]]:
     """Training and test rows of each fold of Weka's stratified cross-validation.
 
     Parameters
@@ -99,8 +101,8 @@ def weka_folds(y: np.ndarray, n_folds: int, seed: int) -> list[tuple[np.ndarray,
         Class indices (or labels) in row order.
     n_folds : int
         Number of folds, 2 <= n_folds <= n_samples.
-    seed : int
-        Weka's ``-s`` seed.
+    random_state : int, numpy.random.Generator, SeedSequence or None, default 1
+        Weka's ``-s`` seed (an int); anything else draws one (:func:`weka_seed`).
 
     Returns
     -------
@@ -114,7 +116,7 @@ def weka_folds(y: np.ndarray, n_folds: int, seed: int) -> list[tuple[np.ndarray,
     [0, 1, 2, 3, 4, 5]
     """
     n = len(y)
-    rng = JavaRandom(seed)
+    rng = JavaRandom(weka_seed(random_state))
     order = list(range(n))
     _shuffle(order, rng)
     _group_by_class(order, y)
@@ -198,9 +200,10 @@ def cross_validate_weka(
     X: Any,
     y: Any,
     n_folds: int = 10,
-    random_state: int | np.random.Generator = 1,
+    random_state: RandomState = 1,
     *,
     jobs: int | None = 1,
+    executor: Any = None,
 ) -> CVResult:
     """Stratified k-fold cross-validation as Weka's ``-x n_folds -s random_state``.
 
@@ -215,10 +218,10 @@ def cross_validate_weka(
         Class labels.
     n_folds : int, default 10
         Number of folds (Weka ``-x``), between 2 and the number of rows.
-    random_state : int or numpy.random.Generator, default 1
-        Weka's ``-s`` seed; a Generator draws the seed.
-    jobs : int, optional
-        Worker processes for the folds (default 1: in this process; None: all cores).
+    random_state : int, numpy.random.Generator, SeedSequence or None, default 1
+        Weka's ``-s`` seed (an int); anything else draws one (:func:`weka_seed`).
+    jobs, executor : optional
+        As :func:`papa_analysis.parallel.parallel_map`, over the folds.
 
     Returns
     -------
@@ -248,8 +251,7 @@ def cross_validate_weka(
     (39, 40, [8, 8, 8, 8, 8])
     """
     n_rows = len(X)
-    if not is_integer(n_folds):
-        raise InputError(f"n_folds: must be an integer, got {n_folds!r}")
+    check_integer(n_folds, "n_folds")
     if not 2 <= n_folds <= n_rows:
         raise InputError(
             f"n_folds: must be between 2 and the number of rows ({n_rows}), got {n_folds}"
@@ -271,7 +273,10 @@ def cross_validate_weka(
     )
     folds = weka_folds(codes, n_folds, seed)
     predicted = parallel_map(
-        partial(_fit_fold, estimator=estimator, X=X, y=labels), folds, jobs=jobs
+        partial(_fit_fold, estimator=estimator, X=X, y=labels),
+        folds,
+        jobs=jobs,
+        executor=executor,
     )
     truth = labels.to_numpy(dtype=object)
     fold_of = np.empty(n_rows, dtype=np.intp)
@@ -297,20 +302,23 @@ def cross_validate_weka(
     return CVResult(n_correct / n_rows, n_correct, n_rows, table, predictions)
 
 
-def weka_seed(random_state: Any) -> int:
-    """The integer seed of Weka's fold shuffle from an int or a numpy Generator.
+def weka_seed(random_state: RandomState) -> int:
+    """The integer seed of Weka's fold shuffle (its ``-s``) a ``random_state`` stands for.
+
+    An int is Weka's seed itself; a Generator, a SeedSequence or ``None`` (fresh entropy)
+    draws one in ``[0, 2**31)`` (:func:`papa_analysis.inputs.check_random_state`).
 
     Examples
     --------
     >>> weka_seed(7)
     7
+    >>> weka_seed(np.random.default_rng(0)) == weka_seed(np.random.default_rng(0))
+    True
     >>> weka_seed(True)
     Traceback (most recent call last):
     ...
-    papa_analysis.errors.InputError: random_state: must be an int or a numpy Generator, got True
+    papa_analysis.errors.InputError: random_state: expected a non-negative int, ... got True
     """
-    if isinstance(random_state, np.random.Generator):
-        return int(random_state.integers(2**31))
     if is_integer(random_state):
         return int(random_state)
-    raise InputError(f"random_state: must be an int or a numpy Generator, got {random_state!r}")
+    return int(check_random_state(random_state).integers(2**31))

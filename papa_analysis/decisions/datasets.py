@@ -20,7 +20,6 @@ When the trials carry no logged pick-up events, they are derived from the frames
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from typing import Any, Literal
 
@@ -30,6 +29,7 @@ import pandas as pd
 from papa_analysis.errors import InputError
 from papa_analysis.events import with_derived_events
 from papa_analysis.geometry import SIDES, TARGET_COLORS
+from papa_analysis.inputs import is_finite_number, require_columns
 
 Decision = Literal["pickup", "pass"]
 
@@ -299,28 +299,22 @@ def decision_table(dataset: Any, decision: Decision, **options: Any) -> pd.DataF
     return build(dataset, **options)
 
 
-def _require(table: pd.DataFrame, columns: Sequence[str], name: str) -> None:
-    missing = [c for c in columns if c not in table.columns]
-    if missing:
-        raise InputError(f"{name}: missing column(s) {missing}")
-
-
 def _trial_table(
     dataset: Any, conditions: Sequence[str] | None, phases: Sequence[str] | None, max_lag_s: float
 ) -> pd.DataFrame:
-    if not (isinstance(max_lag_s, int | float) and math.isfinite(max_lag_s) and max_lag_s > 0):
+    if not (is_finite_number(max_lag_s) and max_lag_s > 0):
         raise InputError(f"max_lag_s: expected a finite number > 0 (s), got {max_lag_s!r}")
     if isinstance(conditions, str) or isinstance(phases, str):
         raise InputError("conditions/phases: expected a sequence of names, got a single string")
     trials = dataset.trials
-    _require(
+    require_columns(
         trials,
-        ["session_id", "block", "trial", "color", "appear_time", "disc_x", "disc_y"],
         "trials",
+        ["session_id", "block", "trial", "color", "appear_time", "disc_x", "disc_y"],
     )
     if "pickup_side" not in trials.columns or trials["pickup_side"].isna().all():
         trials = with_derived_events(dataset).trials
-    _require(trials, ["pickup_side", "passed"], "trials")
+    require_columns(trials, "trials", ["pickup_side", "passed"])
     actors = dataset.actors()
     if phases is not None:
         actors = actors[actors["phase"].isin(list(phases))]
@@ -378,7 +372,7 @@ def _actors_wide(actors: pd.DataFrame) -> pd.DataFrame:
         "arm_length_m": "arm_length",
         "waist_height_m": "waist_height",
     }
-    _require(actors, ["participant_id", "kind", "height_m", "arm_length_m"], "participants")
+    require_columns(actors, "participants", ["participant_id", "kind", "height_m", "arm_length_m"])
     actors = actors.copy()
     if "waist_height_m" not in actors.columns:
         actors["waist_height_m"] = np.nan
@@ -414,7 +408,7 @@ def _hands_at_appearance(
 ) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """Each side's hand ``(x, y)`` at each row's ``appear_time``: interpolated between the
     samples on either side within ``max_lag_s``, else the one sample there is."""
-    _require(frames, ["session_id", "block", "point", "time", "x", "y"], "frames")
+    require_columns(frames, "frames", ["session_id", "block", "point", "time", "x", "y"])
     # One integer key per (session, block): merge_asof on strings is several times slower.
     sessions = pd.Index(pd.unique(table["session_id"].astype(str)))
     n_blocks = int(max(table["block"].max(), frames["block"].max() if len(frames) else 0)) + 1

@@ -28,8 +28,8 @@ from papa_analysis.decisions._split import max_index
 from papa_analysis.decisions.c45 import C45Classifier
 from papa_analysis.decisions.crossval import CVResult, cross_validate_weka, weka_folds, weka_seed
 from papa_analysis.errors import InputError
+from papa_analysis.inputs import RandomState, check_integer, is_finite_number
 from papa_analysis.parallel import parallel_map
-from papa_analysis.scalars import is_finite_number, is_integer
 
 _UNUSED = "not used by the tree"
 _SMALL_CHANGE = "removal changes CV accuracy by less than the threshold"
@@ -126,8 +126,7 @@ def _check(
         raise InputError(f"X: column names must be unique, repeated: {duplicated}")
     if not is_finite_number(threshold) or not 0 <= threshold <= 1:
         raise InputError(f"threshold: must be a proportion in [0, 1], got {threshold!r}")
-    if not is_integer(min_features) or min_features < 0:
-        raise InputError(f"min_features: must be an integer >= 0, got {min_features!r}")
+    check_integer(min_features, "min_features", minimum=0)
     seed = weka_seed(random_state)
     return X.set_axis(names, axis=1), seed
 
@@ -140,10 +139,11 @@ def eliminate_attributes(
     confidence_factor: float = 0.25,
     threshold: float = 0.03,
     n_folds: int = 10,
-    random_state: int | np.random.Generator = 1,
+    random_state: RandomState = 1,
     min_features: int = 1,
     jobs: int | None = 1,
-    progress: str | None = None,
+    executor: Any = None,
+    progress: bool = False,
 ) -> EliminationResult:
     """Drop attributes a C4.5 tree does not use or whose removal barely changes accuracy.
 
@@ -162,14 +162,14 @@ def eliminate_attributes(
         difference of proportions; 0.03 = 3 percentage points) is dropped.
     n_folds : int, default 10
         Folds of the cross-validation.
-    random_state : int or numpy.random.Generator, default 1
-        Seed of the (Weka) fold assignment, shared by every cross-validation.
+    random_state : int, numpy.random.Generator, SeedSequence or None, default 1
+        Seed of the (Weka) fold assignment, shared by every cross-validation
+        (:func:`~papa_analysis.decisions.crossval.weka_seed`).
     min_features : int, default 1
         The accuracy rule stops when this many attributes remain.
-    jobs : int, optional
-        Worker processes for the removals tried in a round (default 1; None: all cores).
-    progress : str, optional
-        Label of a progress bar over the removals of each round.
+    jobs, executor, progress : optional
+        As :func:`papa_analysis.parallel.parallel_map`, over the removals tried in a round;
+        ``progress`` shows a bar.
 
     Returns
     -------
@@ -223,7 +223,8 @@ def eliminate_attributes(
             partial(_without, features=current, evaluator=evaluator),
             current,
             jobs=jobs,
-            progress=progress,
+            executor=executor,
+            progress="attribute removals" if progress else None,
         )
         without = [a for a, _ in results]
         changes = [a - accuracy for a in without]

@@ -37,9 +37,9 @@ from numba import njit
 
 from papa_analysis.decisions.datasets import pass_decisions, pickup_decisions
 from papa_analysis.errors import InputError
+from papa_analysis.inputs import is_finite_number, is_integer, require_columns
 from papa_analysis.model.equations import decision_rate, pass_drive, pickup_drive
 from papa_analysis.model.params import DecisionParams
-from papa_analysis.scalars import is_finite_number, is_integer
 
 #: The paper's validation of equation (6) on the HHI pairs (section 3.1): mean, SD, min and
 #: max of the per-pair proportion of pick-up decisions predicted correctly.
@@ -193,14 +193,6 @@ def sequence_starts(keys: pd.DataFrame) -> np.ndarray:
     return changed
 
 
-def _check_table(table: pd.DataFrame, needs: Sequence[str], name: str) -> None:
-    if not isinstance(table, pd.DataFrame):
-        raise InputError(f"{name}: expected a DataFrame, got {type(table).__name__}")
-    missing = [c for c in needs if c not in table.columns]
-    if missing:
-        raise InputError(f"{name}: missing column(s) {missing}")
-
-
 def _positive(value: Any, name: str) -> float:
     if not (is_finite_number(value) and value > 0):
         raise InputError(f"{name}: expected a finite number > 0, got {value!r}")
@@ -256,7 +248,7 @@ def pickup_drives(
     >>> pickup_drives(t).round(3).tolist()
     [-1.4]
     """
-    _check_table(table, _PICKUP_NEEDS[4:], "table")
+    require_columns(table, "table", _PICKUP_NEEDS[4:])
     sigma = _positive(sigma, "sigma")
     scaling = DecisionParams(
         height_ref_m=_positive(height_ref_m, "height_ref_m"),
@@ -417,7 +409,7 @@ def predict_pickups(
     >>> predict_pickups(t)["predicted"].tolist()
     ['A', 'B']
     """
-    _check_table(table, _PICKUP_NEEDS, "table")
+    require_columns(table, "table", _PICKUP_NEEDS)
     params = DecisionParams() if params is None else params
     alpha = pickup_drives(
         table,
@@ -472,7 +464,7 @@ def predict_passes(
     >>> predict_passes(t)["predicted"].tolist()
     [True, False]
     """
-    _check_table(table, _PASS_NEEDS, "table")
+    require_columns(table, "table", _PASS_NEEDS)
     params = DecisionParams() if params is None else params
     sigma_s = params.sigma_s if sigma_s is None else _positive(sigma_s, "sigma_s")
     delta_s = params.delta_s if delta_s is None else _positive(delta_s, "delta_s")
@@ -529,7 +521,7 @@ def pair_accuracy(predictions: pd.DataFrame) -> pd.DataFrame:
     >>> pair_accuracy(p)["accuracy"].tolist()
     [0.5]
     """
-    _check_table(predictions, ("session_id", "correct"), "predictions")
+    require_columns(predictions, "predictions", ("session_id", "correct"))
     scored = predictions.assign(
         _n=predictions["correct"].notna().astype(int),
         _k=predictions["correct"].fillna(False).astype(bool).astype(int),
@@ -568,7 +560,7 @@ def accuracy_summary(pairs: pd.DataFrame, *, paper: dict[str, float] | None = No
     >>> s.set_index("statistic").loc["mean"].round(2).tolist()
     [0.8, 0.78]
     """
-    _check_table(pairs, ("accuracy",), "pairs")
+    require_columns(pairs, "pairs", ("accuracy",))
     paper = PAPER_PICKUP_ACCURACY if paper is None else paper
     acc = pairs["accuracy"].dropna().to_numpy(dtype=float)
     ours = {

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import matplotlib.pyplot as plt
 import pandas as pd
 from matplotlib.axes import Axes
 from sklearn.utils.validation import check_is_fitted
@@ -11,34 +10,35 @@ from papa_analysis.decisions._format import _leaf_label, weka_threshold
 from papa_analysis.decisions._tree import Node
 from papa_analysis.decisions.c45 import C45Classifier
 from papa_analysis.errors import InputError
+from papa_analysis.plotting import Plot, axes_or_new
 
 
-def plot_tree(tree: C45Classifier, ax: Axes | None = None, *, fontsize: float = 8) -> pd.DataFrame:
+def plot_tree(tree: C45Classifier, *, fontsize: float = 8, ax: Axes | None = None) -> Plot:
     """Draw ``tree`` top-down, leaves evenly spaced, each edge labelled with its test.
 
     Parameters
     ----------
     tree : C45Classifier
         A fitted tree.
-    ax : matplotlib Axes, optional
-        Where to draw; a new figure when omitted.
     fontsize : float
         Size of the node and edge labels.
+    ax : matplotlib Axes, optional
+        Where to draw; a new figure when omitted.
 
     Returns
     -------
-    pandas.DataFrame
-        What was drawn, one row per node: ``node`` (pre-order number), ``parent`` (-1 at the
-        root), ``depth``, ``x``, ``y``, ``kind`` ("test" or "leaf"), ``label`` (attribute
-        tested, or ``class (weight/errors)`` as Weka prints a leaf), ``edge`` (the branch
-        test leading to the node, "" at the root).
+    Plot
+        The axes, and what was drawn, one row per node: ``node`` (pre-order number),
+        ``parent`` (-1 at the root), ``depth``, ``x``, ``y``, ``kind`` ("test" or "leaf"),
+        ``label`` (attribute tested, or ``class (weight/errors)`` as Weka prints a leaf),
+        ``edge`` (the branch test leading to the node, "" at the root).
 
     Examples
     --------
     >>> import matplotlib
     >>> matplotlib.use("Agg")
     >>> clf = C45Classifier(min_num_obj=1).fit([[0.0], [1.0]], ["a", "b"])
-    >>> plot_tree(clf)[["kind", "label", "edge"]].values.tolist()
+    >>> plot_tree(clf).data[["kind", "label", "edge"]].values.tolist()
     [['test', 'x0', ''], ['leaf', 'a (1.0)', 'x0 <= 0'], ['leaf', 'b (1.0)', 'x0 > 0']]
     """
     if not isinstance(tree, C45Classifier):
@@ -74,10 +74,7 @@ def plot_tree(tree: C45Classifier, ax: Axes | None = None, *, fontsize: float = 
     nodes = pd.DataFrame(rows)
     nodes["y"] = -nodes["depth"].astype(float)
     nodes = nodes[["node", "parent", "depth", "x", "y", "kind", "label", "edge"]]
-    ax = (
-        ax
-        or plt.subplots(figsize=(max(4.0, 1.6 * next_leaf[0]), 1.4 * (nodes["depth"].max() + 1)))[1]
-    )
+    ax = axes_or_new(ax, (max(4.0, 1.6 * next_leaf[0]), 1.4 * (nodes["depth"].max() + 1)))
     by_id = nodes.set_index("node")
     for row in nodes.itertuples():
         if row.parent >= 0:
@@ -111,4 +108,4 @@ def plot_tree(tree: C45Classifier, ax: Axes | None = None, *, fontsize: float = 
     ax.set_xlim(-0.7, max(next_leaf[0] - 0.3, 0.7))
     ax.set_ylim(nodes["y"].min() - 0.5, 0.5)
     ax.axis("off")
-    return nodes
+    return Plot(ax, nodes)

@@ -9,6 +9,7 @@ import numpy as np
 import pandas as pd
 
 from papa_analysis.errors import InputError
+from papa_analysis.inputs import require_columns
 from papa_analysis.schema import table_schema
 
 #: Holder codes used internally: 0 nobody, 1 side A, 2 side B.
@@ -36,17 +37,6 @@ def key_tuples(table: pd.DataFrame) -> list[tuple]:
         else:
             columns.append([str(v) for v in values])
     return list(zip(*columns, strict=True)) if columns and len(table) else []
-
-
-def require_columns(table: pd.DataFrame, columns: list[str], name: str) -> None:
-    """Raise :class:`InputError` naming ``name`` and every missing column."""
-    if not isinstance(table, pd.DataFrame):
-        raise InputError(f"{name} must be a pandas DataFrame, got {type(table).__name__}")
-    missing = [c for c in columns if c not in table.columns]
-    if missing:
-        raise InputError(
-            f"{name} lacks column(s) {missing}; it has {[str(c) for c in table.columns]}"
-        )
 
 
 @dataclass(frozen=True)
@@ -85,7 +75,7 @@ class FrameTracks:
 
     def __init__(self, frames: pd.DataFrame, name: str = "frames") -> None:
         keys = trial_keys()
-        require_columns(frames, [*keys, "time", "point", "x", "y"], name)
+        require_columns(frames, name, [*keys, "time", "point", "x", "y"])
         self.keys = keys
         n = len(frames)
         trial_code = frames.groupby(keys, sort=True, observed=True).ngroup().to_numpy()

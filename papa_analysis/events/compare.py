@@ -8,8 +8,9 @@ import numpy as np
 import pandas as pd
 
 from papa_analysis.errors import InputError
-from papa_analysis.events._tracks import key_tuples, require_columns, trial_keys
+from papa_analysis.events._tracks import key_tuples, trial_keys
 from papa_analysis.events.pickups import event_columns
+from papa_analysis.inputs import is_finite_number, require_columns
 from papa_analysis.schema import table_schema
 
 
@@ -104,14 +105,14 @@ def compare_events(
     1.0
     """
     keys = trial_keys()
-    require_columns(logged_trials, keys, "logged_trials")
-    require_columns(derived_trials, keys, "derived_trials")
+    require_columns(logged_trials, "logged_trials", keys)
+    require_columns(derived_trials, "derived_trials", keys)
     for name, value in (
         ("frame_period", frame_period),
         ("tolerance_frames", tolerance_frames),
         ("position_tolerance_m", position_tolerance_m),
     ):
-        if not (isinstance(value, int | float) and np.isfinite(value) and value >= 0):
+        if not (is_finite_number(value) and value >= 0):
             raise InputError(f"{name} must be a non-negative number, got {value!r}")
     if frame_period == 0:
         raise InputError("frame_period must be > 0 seconds")

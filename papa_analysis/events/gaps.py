@@ -15,13 +15,14 @@ import numpy as np
 import pandas as pd
 
 from papa_analysis.errors import InputError
-from papa_analysis.events._tracks import key_tuples, require_columns, trial_keys
+from papa_analysis.events._tracks import key_tuples, trial_keys
+from papa_analysis.inputs import is_finite_number, require_columns
 
 log = logging.getLogger(__name__)
 
 
 def _positive(name: str, value: float) -> None:
-    if not (isinstance(value, int | float) and np.isfinite(value) and value > 0):
+    if not (is_finite_number(value) and value > 0):
         raise InputError(f"{name} must be a positive number, got {value!r}")
 
 
@@ -37,7 +38,7 @@ class _Sorted:
 
 
 def _sorted(frames: pd.DataFrame) -> _Sorted:
-    require_columns(frames, [*trial_keys(), "point", "time", "x", "y"], "frames")
+    require_columns(frames, "frames", [*trial_keys(), "point", "time", "x", "y"])
     cols = [*trial_keys(), "point"]
     track = frames.groupby(cols, sort=True, observed=True).ngroup().to_numpy()
     time = frames["time"].to_numpy(dtype="float64", na_value=np.nan)
@@ -281,7 +282,7 @@ def flag_gap_trials(
     """
     _positive("max_gap_s", max_gap_s)
     keys = trial_keys()
-    require_columns(gaps, [*keys, "point", "duration_s", "n_missing"], "gaps")
+    require_columns(gaps, "gaps", [*keys, "point", "duration_s", "n_missing"])
     if points is not None:
         gaps = gaps[gaps["point"].astype(str).isin(points).to_numpy()]
     g = pd.DataFrame(key_tuples(gaps), columns=keys)
@@ -297,7 +298,7 @@ def flag_gap_trials(
         .reset_index()
     )
     if trials is not None:
-        require_columns(trials, keys, "trials")
+        require_columns(trials, "trials", keys)
         every = pd.DataFrame(key_tuples(trials), columns=keys)
         per = every.merge(per, on=keys, how="left")
     per["n_gaps"] = per["n_gaps"].fillna(0).astype("int64")
@@ -379,8 +380,8 @@ def exclude_gap_trials(table: pd.DataFrame, flags: pd.DataFrame) -> Exclusion:
     ([1, 3], 'excluded 1 of 3 trials with a tracking gap longer than 0.1 s (2 kept)')
     """
     keys = trial_keys()
-    require_columns(table, keys, "table")
-    require_columns(flags, [*keys, "excluded", "max_gap_s", "longest_gap_s"], "flags")
+    require_columns(table, "table", keys)
+    require_columns(flags, "flags", [*keys, "excluded", "max_gap_s", "longest_gap_s"])
     bad = flags[flags["excluded"].to_numpy(dtype=bool)]
     bad_keys = set(key_tuples(bad))
     row_keys = key_tuples(table)

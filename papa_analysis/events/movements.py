@@ -14,7 +14,8 @@ import pandas as pd
 
 from papa_analysis.differentiate import central_difference, segment_moving_average
 from papa_analysis.errors import InputError
-from papa_analysis.events._tracks import key_tuples, require_columns, trial_keys
+from papa_analysis.events._tracks import key_tuples, trial_keys
+from papa_analysis.inputs import require_columns
 
 #: Onset / offset threshold as a fraction of the movement's peak speed.
 ONSET_FRACTION = 0.05
@@ -207,7 +208,7 @@ def movement_segments(
     (1, 1.4)
     """
     keys = trial_keys()
-    require_columns(frames, [*keys, "time", "point", "x", "y"], "frames")
+    require_columns(frames, "frames", [*keys, "time", "point", "x", "y"])
     for name, value in (
         ("onset_fraction", onset_fraction),
         ("min_peak_speed_m_s", min_peak_speed_m_s),
@@ -231,7 +232,7 @@ def movement_segments(
         raise InputError(f"point(s) {absent} not in frames; points present: {present}")
     actors = {}
     if blocks is not None:
-        require_columns(blocks, ["session_id", "block", "actor_A", "actor_B"], "blocks")
+        require_columns(blocks, "blocks", ["session_id", "block", "actor_A", "actor_B"])
         for row in blocks.itertuples(index=False):
             for side in ("A", "B"):
                 actors[(str(row.session_id), int(row.block), side)] = str(

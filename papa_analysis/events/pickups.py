@@ -22,11 +22,11 @@ from papa_analysis.events._tracks import (
     TrialTracks,
     align,
     key_tuples,
-    require_columns,
     trial_keys,
 )
 from papa_analysis.events.thresholds import EventThresholds
 from papa_analysis.geometry import TaskGeometry
+from papa_analysis.inputs import require_columns
 from papa_analysis.schema import table_schema
 
 HolderSource = Literal["auto", "logged", "derived"]
@@ -188,7 +188,7 @@ def derive_trial_events(
     True
     """
     keys = trial_keys()
-    require_columns(trials, [*keys, "color"], "trials")
+    require_columns(trials, "trials", [*keys, "color"])
     if holder not in ("auto", "logged", "derived"):
         raise InputError(f"holder must be 'auto', 'logged' or 'derived', got {holder!r}")
     if pickup_rule not in ("contact", "motion"):

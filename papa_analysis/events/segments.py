@@ -17,11 +17,12 @@ import numpy as np
 import pandas as pd
 
 from papa_analysis.errors import InputError
-from papa_analysis.events._tracks import key_tuples, require_columns, trial_keys
+from papa_analysis.events._tracks import key_tuples, trial_keys
 from papa_analysis.events.movements import ONSET_FRACTION, planar_speed, speed_stretch
 from papa_analysis.events.pickups import derive_events
 from papa_analysis.events.thresholds import EventThresholds
 from papa_analysis.geometry import SIDES
+from papa_analysis.inputs import is_finite_number, require_columns
 
 #: The subtasks, in the order the paper lists them.
 SUBTASKS: tuple[str, ...] = (
@@ -262,7 +263,7 @@ def subtask_segments(
     >>> res.segments["subtask"].value_counts().to_dict()
     {'rest-to-pickup': 12, 'pickup-to-target': 12}
     """
-    if not (isinstance(onset_fraction, int | float) and 0 < onset_fraction < 1):
+    if not (is_finite_number(onset_fraction) and 0 < onset_fraction < 1):
         raise InputError(f"onset_fraction must be in (0, 1), got {onset_fraction!r}")
     th = thresholds or EventThresholds.from_geometry(dataset.geometry)
     source = "given"
@@ -273,7 +274,7 @@ def subtask_segments(
         else:
             events, source = derive_events(dataset, thresholds=th), "derived"
     keys = trial_keys()
-    require_columns(events, [*keys, "pickup_side", "pickup_time"], "events")
+    require_columns(events, "events", [*keys, "pickup_side", "pickup_time"])
     optional = ["passed", "release_time", "receive_side", "receive_time", "place_side"]
     ev = pd.DataFrame(key_tuples(events), columns=keys)
     for col in ["pickup_side", "pickup_time", *optional, "place_time"]:
@@ -318,7 +319,7 @@ def subtask_segments(
 
 
 def _actors(blocks: pd.DataFrame) -> dict[tuple[str, int, str], str]:
-    require_columns(blocks, ["session_id", "block", "actor_A", "actor_B"], "blocks")
+    require_columns(blocks, "blocks", ["session_id", "block", "actor_A", "actor_B"])
     out = {}
     for row in blocks.itertuples(index=False):
         for side in SIDES:

@@ -5,10 +5,9 @@ from __future__ import annotations
 from dataclasses import dataclass, fields, replace
 from typing import Any
 
-import numpy as np
-
 from papa_analysis.errors import InputError
 from papa_analysis.geometry import TaskGeometry
+from papa_analysis.inputs import is_finite_number
 
 
 @dataclass(frozen=True)
@@ -59,7 +58,7 @@ class EventThresholds:
     def __post_init__(self) -> None:
         for f in fields(self):
             value = getattr(self, f.name)
-            if not (isinstance(value, int | float) and np.isfinite(value) and value > 0):
+            if not (is_finite_number(value) and value > 0):
                 raise InputError(
                     f"EventThresholds: {f.name} must be a positive number of metres, got {value!r}"
                 )

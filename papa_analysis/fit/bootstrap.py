@@ -28,9 +28,9 @@ import pandas as pd
 from papa_analysis.errors import InputError, NotIdentifiableError
 from papa_analysis.fit._optimise import maximise
 from papa_analysis.fit.likelihood import Design, Parameterisation, check_identifiable
+from papa_analysis.inputs import RandomState, check_fraction, check_integer
 from papa_analysis.model.params import DecisionParams
 from papa_analysis.parallel import parallel_map, spawn_seeds
-from papa_analysis.scalars import is_integer
 
 Unit = Literal["block", "session"]
 #: Replicates are sent to the workers in at most this many chunks (one progress step each).
@@ -103,10 +103,10 @@ def bootstrap_estimates(
     n_boot: int,
     unit: Unit = "block",
     params: DecisionParams | None = None,
-    seed: int | np.random.SeedSequence | None = 0,
+    random_state: RandomState = 0,
     jobs: int | None = 1,
     executor: Any = None,
-    progress: str | None = None,
+    progress: bool = False,
 ) -> pd.DataFrame:
     """Refit ``n_boot`` block (or session) bootstrap replicates.
 
@@ -124,12 +124,10 @@ def bootstrap_estimates(
         What is resampled.
     params : DecisionParams, optional
         Euler steps and step size.
-    seed : int or SeedSequence, optional
-        Root of the replicates' random streams.
-    jobs, executor : optional
-        As :func:`papa_analysis.parallel.parallel_map`.
-    progress : str, optional
-        Progress-bar label.
+    random_state : int, numpy.random.Generator, SeedSequence or None, default 0
+        Root of the replicates' random streams (:func:`papa_analysis.parallel.spawn_seeds`).
+    jobs, executor, progress : optional
+        As :func:`papa_analysis.parallel.parallel_map`; ``progress`` shows a bar.
 
     Returns
     -------
@@ -144,8 +142,7 @@ def bootstrap_estimates(
         If ``n_boot`` is not a positive integer, ``unit`` is unknown, or the design has a
         single unit (nothing to resample).
     """
-    if not (is_integer(n_boot) and n_boot >= 1):
-        raise InputError(f"bootstrap: expected an integer >= 1 replicates, got {n_boot!r}")
+    n_boot = check_integer(n_boot, "bootstrap: n_boot", minimum=1)
     codes = _unit_codes(design, unit)
     if int(codes.max()) + 1 < 2:
         raise InputError(
@@ -153,12 +150,14 @@ def bootstrap_estimates(
             "(resample blocks instead, or fit more data together)"
         )
     params = DecisionParams() if params is None else params
-    seeds = spawn_seeds(seed, int(n_boot))
+    seeds = spawn_seeds(random_state, int(n_boot))
     size = math.ceil(n_boot / min(MAX_CHUNKS, n_boot))
     chunks = [seeds[i : i + size] for i in range(0, n_boot, size)]
     items = [(design, model, np.asarray(theta, float), params, unit, chunk) for chunk in chunks]
     results = np.vstack(
-        parallel_map(_chunk, items, jobs=jobs, executor=executor, progress=progress)
+        parallel_map(
+            _chunk, items, jobs=jobs, executor=executor, progress="bootstrap" if progress else None
+        )
     )
     n = results.shape[0]
     return pd.DataFrame(
@@ -199,8 +198,7 @@ def percentile_intervals(replicates: pd.DataFrame, level: float = 0.95) -> pd.Da
     >>> percentile_intervals(r, 0.5)[["ci_low", "ci_high"]].values.tolist()
     [[1.75, 3.25]]
     """
-    if not (isinstance(level, float | int) and 0 < level < 1):
-        raise InputError(f"ci_level: expected a number in (0, 1), got {level!r}")
+    level = check_fraction(level, "ci_level")
     rows = []
     for name, part in replicates.groupby("parameter", sort=False):
         values = part["estimate"].to_numpy(dtype=float)

@@ -42,9 +42,9 @@ from papa_analysis.fit.likelihood import (
     pass_design,
     pickup_design,
 )
+from papa_analysis.inputs import RandomState, check_fraction, check_integer
 from papa_analysis.model.params import DecisionParams
 from papa_analysis.parallel import spawn_seeds
-from papa_analysis.scalars import is_finite_number, is_integer
 
 By = Literal["pooled", "pair", "participant"]
 BY_OPTIONS: tuple[str, ...] = ("pooled", "pair", "participant")
@@ -169,7 +169,7 @@ def fit_pickup(
     reference_actor: str | None = None,
     conditions: Sequence[str] | None = None,
     params: DecisionParams | None = None,
-    random_state: int | np.random.Generator | None = 0,
+    random_state: RandomState = 0,
     jobs: int | None = 1,
     executor: Any = None,
     progress: bool = False,
@@ -209,11 +209,12 @@ def fit_pickup(
     params : DecisionParams, optional
         Euler steps and step size (100 and 0.01), the reference height ``h_ref`` and the
         fixed height exponent gamma.
-    random_state : int, numpy.random.Generator or None
-        Seeds the starting points, the folds and the bootstrap.
+    random_state : int, numpy.random.Generator, SeedSequence or None, default 0
+        Seeds the starting points, the folds and the bootstrap (one stream per group,
+        :func:`papa_analysis.parallel.spawn_seeds`).
     jobs, executor : optional
         Workers for the bootstrap (:func:`papa_analysis.parallel.parallel_map`).
-    progress : bool
+    progress : bool, default False
         Show progress bars over groups and bootstrap replicates.
 
     Returns
@@ -252,23 +253,22 @@ def fit_pickup(
     table = (
         data if isinstance(data, pd.DataFrame) else pickup_decisions(data, conditions=conditions)
     )
-    return _fit(
-        table,
-        "pickup",
-        by,
-        delta,
-        bootstrap,
-        resample,
-        ci_level,
-        cv_folds,
-        n_starts,
-        reference_actor,
-        params,
-        random_state,
-        jobs,
-        executor,
-        progress,
+    options = _Options(
+        decision="pickup",
+        by=by,
+        delta=delta,
+        bootstrap=bootstrap,
+        resample=resample,
+        ci_level=ci_level,
+        cv_folds=cv_folds,
+        n_starts=n_starts,
+        reference_actor=reference_actor,
+        params=DecisionParams() if params is None else params,
+        jobs=jobs,
+        executor=executor,
+        progress=progress,
     )
+    return _fit(table, options, random_state)
 
 
 def fit_pass(
@@ -282,7 +282,7 @@ def fit_pass(
     n_starts: int = 6,
     conditions: Sequence[str] | None = None,
     params: DecisionParams | None = None,
-    random_state: int | np.random.Generator | None = 0,
+    random_state: RandomState = 0,
     jobs: int | None = 1,
     executor: Any = None,
     progress: bool = False,
@@ -332,40 +332,22 @@ def fit_pass(
     [['sigma_s', 1.45], ['delta_s', 3.93], ['kappa', 6.99]]
     """
     table = data if isinstance(data, pd.DataFrame) else pass_decisions(data, conditions=conditions)
-    return _fit(
-        table,
-        "pass",
-        by,
-        None,
-        bootstrap,
-        resample,
-        ci_level,
-        cv_folds,
-        n_starts,
-        None,
-        params,
-        random_state,
-        jobs,
-        executor,
-        progress,
+    options = _Options(
+        decision="pass",
+        by=by,
+        delta=None,
+        bootstrap=bootstrap,
+        resample=resample,
+        ci_level=ci_level,
+        cv_folds=cv_folds,
+        n_starts=n_starts,
+        reference_actor=None,
+        params=DecisionParams() if params is None else params,
+        jobs=jobs,
+        executor=executor,
+        progress=progress,
     )
-
-
-def _check_int(value: Any, name: str, minimum: int) -> int:
-    if not (is_integer(value) and value >= minimum):
-        raise InputError(f"{name}: expected an integer >= {minimum}, got {value!r}")
-    return int(value)
-
-
-def _root_seed(random_state: Any) -> np.random.SeedSequence:
-    if isinstance(random_state, np.random.Generator):
-        return np.random.SeedSequence(int(random_state.integers(2**63)))
-    if random_state is None or (is_integer(random_state) and random_state >= 0):
-        return np.random.SeedSequence(random_state)
-    raise InputError(
-        "random_state: expected a non-negative int, a numpy Generator or None, got "
-        f"{random_state!r}"
-    )
+    return _fit(table, options, random_state)
 
 
 def _groups(table: pd.DataFrame, decision: str, by: str) -> list[tuple[str, pd.DataFrame]]:
@@ -381,59 +363,56 @@ def _groups(table: pd.DataFrame, decision: str, by: str) -> list[tuple[str, pd.D
     return [(p, table[(a == p) | (b == p)]) for p in sorted(set(a) | set(b))]
 
 
-def _fit(
-    table: pd.DataFrame,
-    decision: str,
-    by: str,
-    delta: str | None,
-    bootstrap: int,
-    resample: str,
-    ci_level: float,
-    cv_folds: int,
-    n_starts: int,
-    reference_actor: str | None,
-    params: DecisionParams | None,
-    random_state: Any,
-    jobs: int | None,
-    executor: Any,
-    progress: bool,
-) -> FitResult:
-    if by not in BY_OPTIONS:
-        raise InputError(f"by: expected one of {list(BY_OPTIONS)}, got {by!r}")
-    if resample not in RESAMPLE_OPTIONS:
-        raise InputError(f"resample: expected one of {list(RESAMPLE_OPTIONS)}, got {resample!r}")
-    if not (is_finite_number(ci_level) and 0 < ci_level < 1):
-        raise InputError(f"ci_level: expected a number in (0, 1), got {ci_level!r}")
-    bootstrap = _check_int(bootstrap, "bootstrap", 0)
-    cv_folds = _check_int(cv_folds, "cv_folds", 0)
-    n_starts = _check_int(n_starts, "n_starts", 1)
+@dataclass(frozen=True)
+class _Options:
+    """Every option of one fit but its random state, checked once when built."""
+
+    decision: str
+    by: str
+    delta: str | None
+    bootstrap: int
+    resample: str
+    ci_level: float
+    cv_folds: int
+    n_starts: int
+    reference_actor: str | None
+    params: DecisionParams
+    jobs: int | None
+    executor: Any
+    progress: bool
+
+    def __post_init__(self) -> None:
+        if self.by not in BY_OPTIONS:
+            raise InputError(f"by: expected one of {list(BY_OPTIONS)}, got {self.by!r}")
+        if self.resample not in RESAMPLE_OPTIONS:
+            raise InputError(
+                f"resample: expected one of {list(RESAMPLE_OPTIONS)}, got {self.resample!r}"
+            )
+        # frozen: the checked, normalised values replace the given ones
+        set_ = object.__setattr__
+        set_(self, "ci_level", check_fraction(self.ci_level, "ci_level"))
+        set_(self, "bootstrap", check_integer(self.bootstrap, "bootstrap", minimum=0))
+        set_(self, "cv_folds", check_integer(self.cv_folds, "cv_folds", minimum=0))
+        set_(self, "n_starts", check_integer(self.n_starts, "n_starts", minimum=1))
+
+
+def _fit(table: pd.DataFrame, options: _Options, random_state: RandomState) -> FitResult:
+    decision, by = options.decision, options.by
     if not isinstance(table, pd.DataFrame) or table.empty:
         raise InputError(f"data: expected a non-empty {decision} decision table or a dataset")
-    params = DecisionParams() if params is None else params
     groups = _groups(table, decision, by)
-    seeds = spawn_seeds(_root_seed(random_state), len(groups))
-    options = _Options(
-        decision,
-        delta,
-        bootstrap,
-        resample,
-        float(ci_level),
-        cv_folds,
-        n_starts,
-        reference_actor,
-        params,
-        jobs,
-        executor,
-        progress,
-    )
+    seeds = spawn_seeds(random_state, len(groups))
     parts: list[_GroupFit] = []
     failures: list[str] = []
     bar = tqdm(
-        groups, desc=f"fitting {decision}", disable=not progress or len(groups) < 2, leave=False
+        groups,
+        desc=f"fitting {decision}",
+        disable=not options.progress or len(groups) < 2,
+        leave=False,
     )
     for (name, sub), seed in zip(bar, seeds, strict=True):
         try:
-            parts.append(_fit_group(name, sub, by, seed, options))
+            parts.append(_fit_group(name, sub, seed, options))
         except NotIdentifiableError as exc:
             if by == "pooled":
                 raise
@@ -449,7 +428,7 @@ def _fit(
     return FitResult(
         decision=decision,
         by=by,
-        delta=delta,
+        delta=options.delta,
         estimates=pd.concat([p.estimates for p in parts], ignore_index=True),
         summary=pd.DataFrame([p.summary for p in parts], columns=list(SUMMARY_COLUMNS)),
         predictions=pd.concat([p.predictions for p in parts], ignore_index=True),
@@ -457,22 +436,6 @@ def _fit(
         bootstrap=pd.concat([p.bootstrap for p in parts], ignore_index=True),
         warnings=tuple(messages),
     )
-
-
-@dataclass(frozen=True)
-class _Options:
-    decision: str
-    delta: str | None
-    bootstrap: int
-    resample: str
-    ci_level: float
-    cv_folds: int
-    n_starts: int
-    reference_actor: str | None
-    params: DecisionParams
-    jobs: int | None
-    executor: Any
-    progress: bool
 
 
 @dataclass(frozen=True)
@@ -492,12 +455,12 @@ def _design(sub: pd.DataFrame, options: _Options) -> Design:
 
 
 def _fit_group(
-    name: str, sub: pd.DataFrame, by: str, seed: np.random.SeedSequence, options: _Options
+    name: str, sub: pd.DataFrame, seed: np.random.SeedSequence, options: _Options
 ) -> _GroupFit:
     design = _design(sub, options)
     single = check_identifiable(design, name)
     reference = options.reference_actor
-    if reference is None and by == "participant" and options.delta == "per-actor":
+    if reference is None and options.by == "participant" and options.delta == "per-actor":
         reference = name
     model = parameterisation(design, options.delta, reference_actor=reference)
     start_seed, cv_seed, boot_seed = seed.spawn(3)
@@ -521,10 +484,10 @@ def _fit_group(
             n_boot=options.bootstrap,
             unit=options.resample,
             params=options.params,
-            seed=boot_seed,
+            random_state=boot_seed,
             jobs=options.jobs,
             executor=options.executor,
-            progress=f"bootstrap {name}" if options.progress else None,
+            progress=options.progress,
         )
         boot.insert(0, "group", name)
         intervals = percentile_intervals(boot, options.ci_level).set_index("parameter")

@@ -42,6 +42,7 @@ from papa_analysis.decisions.model_prediction import (
     sequence_order,
 )
 from papa_analysis.errors import InputError, NotIdentifiableError
+from papa_analysis.inputs import require_columns
 from papa_analysis.model.params import DecisionParams
 
 DeltaMode = Literal["height", "exponent", "per-actor"]
@@ -180,12 +181,6 @@ def _column(table: pd.DataFrame, name: str, *, positive: bool = False) -> np.nda
     return values
 
 
-def _needs(table: pd.DataFrame, columns: tuple[str, ...]) -> None:
-    missing = [c for c in columns if c not in table.columns]
-    if missing:
-        raise InputError(f"table: missing column(s) {missing}")
-
-
 def _keyed(t: pd.DataFrame) -> dict[str, object]:
     """The trial keys of a sorted decision table and its block and session unit codes."""
     keys = t[["session_id", "block", "trial"]].copy()
@@ -233,7 +228,7 @@ def pickup_design(table: pd.DataFrame, params: DecisionParams | None = None) -> 
     [0.0, 1.0]
     """
     params = DecisionParams() if params is None else params
-    _needs(table, PICKUP_COLUMNS)
+    require_columns(table, "table", PICKUP_COLUMNS)
     order, start = sequence_order(table, PICKUP_SEQUENCE)
     t = table.iloc[order].reset_index(drop=True)
     side = t["pickup_side"].astype(object)
@@ -285,7 +280,7 @@ def pass_design(table: pd.DataFrame) -> Design:
     >>> pass_design(t).v.tolist()
     [1.8, 1.0]
     """
-    _needs(table, PASS_COLUMNS)
+    require_columns(table, "table", PASS_COLUMNS)
     order, start = sequence_order(table, PASS_SEQUENCE)
     t = table.iloc[order].reset_index(drop=True)
     _column(t, "arm_length_A", positive=True)

@@ -1,6 +1,6 @@
 """Parameter recovery: simulate decisions with known parameters, fit, report bias and coverage.
 
-:func:`parameter_recovery` takes any simulator ``simulate(truth, seed) -> data`` (a decision
+:func:`parameter_recovery` takes any simulator ``simulate(truth, random_state) -> data`` (a decision
 table or a dataset), so it can check the estimator on choices drawn from the fitted model
 itself (:class:`ModelSimulator`, on synthetic covariates or on the covariates of a real or
 simulated study) or on whole simulated studies (a function around
@@ -33,9 +33,10 @@ from papa_analysis.fit.likelihood import (
     pickup_design,
 )
 from papa_analysis.geometry import TARGET_COLORS, TaskGeometry
+from papa_analysis.inputs import RandomState, check_random_state, is_integer
 from papa_analysis.model.params import DecisionParams
 from papa_analysis.parallel import parallel_map, spawn_seeds
-from papa_analysis.scalars import is_integer
+from papa_analysis.plotting import Plot, axes_or_new
 
 
 def theta_from(truth: Mapping[str, float], model: Parameterisation) -> np.ndarray:
@@ -75,7 +76,7 @@ def simulate_choices(
     *,
     delta: str = "height",
     params: DecisionParams | None = None,
-    seed: int | np.random.SeedSequence | None = 0,
+    random_state: RandomState = 0,
 ) -> pd.DataFrame:
     """Replace a decision table's choices by draws from the model with parameters ``truth``.
 
@@ -95,8 +96,8 @@ def simulate_choices(
         Pick-up delta parameterisation.
     params : DecisionParams, optional
         Euler steps, step size, reference height.
-    seed : int or SeedSequence, optional
-        Random seed.
+    random_state : int, numpy.random.Generator, SeedSequence or None, default 0
+        Random state (:func:`papa_analysis.inputs.check_random_state`).
 
     Returns
     -------
@@ -124,7 +125,7 @@ def simulate_choices(
         model.alpha(theta, design), design.start, n_steps=params.n_steps, step=params.step
     )
     p = choice_probability(math.exp(theta[-1]) * x)
-    act = np.random.default_rng(seed).random(design.n) < p
+    act = check_random_state(random_state).random(design.n) < p
     out = _in_design_order(table, design)
     if decision == "pickup":
         known = out["pickup_side"].notna().to_numpy()
@@ -160,7 +161,7 @@ def synthetic_decisions(
     n_trials: int = 150,
     delta: str = "height",
     params: DecisionParams | None = None,
-    seed: int | np.random.SeedSequence | None = 0,
+    random_state: RandomState = 0,
 ) -> pd.DataFrame:
     """A decision table with synthetic covariates and choices drawn from the model.
 
@@ -181,8 +182,8 @@ def synthetic_decisions(
         Pick-up delta parameterisation of ``truth``.
     params : DecisionParams, optional
         Euler steps, step size, reference height.
-    seed : int or SeedSequence, optional
-        Random seed.
+    random_state : int, numpy.random.Generator, SeedSequence or None, default 0
+        Random state (:func:`papa_analysis.inputs.check_random_state`).
 
     Returns
     -------
@@ -208,8 +209,7 @@ def synthetic_decisions(
             raise InputError(f"{name}: expected an integer >= 1, got {value!r}")
     if decision not in ("pickup", "pass"):
         raise InputError(f"decision: expected 'pickup' or 'pass', got {decision!r}")
-    root = seed if isinstance(seed, np.random.SeedSequence) else np.random.SeedSequence(seed)
-    cov_seed, choice_seed = root.spawn(2)
+    cov_seed, choice_seed = spawn_seeds(random_state, 2)
     rng = np.random.default_rng(cov_seed)
     geometry = TaskGeometry()
     heights = rng.normal(1.70, 0.08, (n_sessions, 2)).round(4)
@@ -250,7 +250,9 @@ def synthetic_decisions(
             for sd, c in zip(side, colors, strict=True)
         ]
         table["passed"] = False
-    return simulate_choices(table, decision, truth, delta=delta, params=params, seed=choice_seed)
+    return simulate_choices(
+        table, decision, truth, delta=delta, params=params, random_state=choice_seed
+    )
 
 
 @dataclass(frozen=True)
@@ -284,14 +286,24 @@ class ModelSimulator:
     size: dict[str, int] = field(default_factory=dict)
     params: DecisionParams = field(default_factory=DecisionParams)
 
-    def __call__(self, truth: Mapping[str, float], seed: Any) -> pd.DataFrame:
-        """Draw one data set with parameters ``truth`` from random stream ``seed``."""
+    def __call__(self, truth: Mapping[str, float], random_state: RandomState) -> pd.DataFrame:
+        """Draw one data set with parameters ``truth`` from ``random_state``."""
         if self.table is None:
             return synthetic_decisions(
-                self.decision, truth, delta=self.delta, params=self.params, seed=seed, **self.size
+                self.decision,
+                truth,
+                delta=self.delta,
+                params=self.params,
+                random_state=random_state,
+                **self.size,
             )
         return simulate_choices(
-            self.table, self.decision, truth, delta=self.delta, params=self.params, seed=seed
+            self.table,
+            self.decision,
+            truth,
+            delta=self.delta,
+            params=self.params,
+            random_state=random_state,
         )
 
 
@@ -389,7 +401,7 @@ def parameter_recovery(
     decision: str = "pickup",
     n_replicates: int = 20,
     fit_options: Mapping[str, Any] | None = None,
-    seed: int | None = 0,
+    random_state: RandomState = 0,
     jobs: int | None = 1,
     executor: Any = None,
     progress: bool = False,
@@ -399,8 +411,9 @@ def parameter_recovery(
     Parameters
     ----------
     simulate : callable
-        ``simulate(truth, seed)`` returns a decision table or a dataset for the parameter
-        values ``truth`` (a dict) from random stream ``seed`` (a SeedSequence). Must be
+        ``simulate(truth, random_state)`` returns a decision table or a dataset for the
+        parameter values ``truth`` (a dict) drawn from ``random_state`` (a SeedSequence,
+        the replicate's own stream). Must be
         picklable (a module-level function or a :class:`ModelSimulator`) when ``jobs > 1``.
     truths : DataFrame or sequence of mappings
         The true parameter sets, one per row; columns are parameter names of the fit
@@ -414,12 +427,11 @@ def parameter_recovery(
     fit_options : mapping, optional
         Passed to the fit (e.g. ``delta``, ``bootstrap``, ``cv_folds``; ``by`` must stay
         pooled).
-    seed : int, optional
-        Root of the replicates' random streams.
-    jobs, executor : optional
-        Workers over replicates (:func:`papa_analysis.parallel.parallel_map`).
-    progress : bool
-        Show a progress bar.
+    random_state : int, numpy.random.Generator, SeedSequence or None, default 0
+        Root of the replicates' random streams (:func:`papa_analysis.parallel.spawn_seeds`).
+    jobs, executor, progress : optional
+        As :func:`papa_analysis.parallel.parallel_map`, over replicates; ``progress`` shows
+        a bar.
 
     Returns
     -------
@@ -457,7 +469,7 @@ def parameter_recovery(
         )
     if decision not in ("pickup", "pass"):
         raise InputError(f"decision: expected 'pickup' or 'pass', got {decision!r}")
-    seeds = spawn_seeds(seed, len(truth_table) * n_replicates)
+    seeds = spawn_seeds(random_state, len(truth_table) * n_replicates)
     items = [
         (
             i,
@@ -552,9 +564,7 @@ def recovery_summary(replicates: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(out)
 
 
-def plot_recovery(
-    result: RecoveryResult, parameter: str = "sigma", *, ax: Any = None
-) -> pd.DataFrame:
+def plot_recovery(result: RecoveryResult, parameter: str = "sigma", *, ax: Any = None) -> Plot:
     """Plot estimates (with intervals) against true values for one parameter.
 
     Parameters
@@ -568,9 +578,9 @@ def plot_recovery(
 
     Returns
     -------
-    pandas.DataFrame
-        The plotted points: ``true``, ``jitter`` (horizontal offset), ``estimate``,
-        ``ci_low``, ``ci_high``, ``covered``.
+    Plot
+        The axes, and the points drawn: ``true``, ``jitter`` (horizontal offset),
+        ``estimate``, ``ci_low``, ``ci_high``, ``covered``.
 
     Raises
     ------
@@ -581,18 +591,16 @@ def plot_recovery(
     --------
     >>> r = RecoveryResult(pd.DataFrame({"parameter": ["s"], "true": [1.0], "estimate": [1.1],
     ...     "ci_low": [0.9], "ci_high": [1.3], "covered": [True]}), pd.DataFrame(), pd.DataFrame())
-    >>> plot_recovery(r, "s")["estimate"].tolist()
+    >>> plot_recovery(r, "s").data["estimate"].tolist()
     [1.1]
     """
-    import matplotlib.pyplot as plt
-
     part = result.replicates[result.replicates["parameter"] == parameter]
     if part.empty:
         raise InputError(
             f"parameter: no replicate of {parameter!r}; the result has "
             f"{sorted(result.replicates['parameter'].unique())}"
         )
-    ax = plt.subplots()[1] if ax is None else ax
+    ax = axes_or_new(ax)
     trues = np.sort(part["true"].unique())
     spacing = float(np.min(np.diff(trues))) if trues.size > 1 else max(abs(float(trues[0])), 1.0)
     rank = part.groupby("true").cumcount().to_numpy()
@@ -629,4 +637,4 @@ def plot_recovery(
     ax.set_xlabel(f"true {parameter}")
     ax.set_ylabel(f"estimated {parameter}")
     ax.legend(fontsize="small")
-    return data
+    return Plot(ax, data)

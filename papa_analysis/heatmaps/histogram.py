@@ -19,7 +19,7 @@ import pandas as pd
 
 from papa_analysis.errors import InputError
 from papa_analysis.geometry import TaskGeometry
-from papa_analysis.scalars import is_integer
+from papa_analysis.inputs import is_integer, require_columns
 
 #: The paper's grids, ``(nx along x / length, ny along y / width)``; see the module docstring.
 GRIDS: dict[str, tuple[int, int]] = {
@@ -294,12 +294,8 @@ def position_rows(
 
     Checks that the columns exist and that ``x`` and ``y`` are numeric.
     """
-    if not isinstance(frames, pd.DataFrame):
-        raise InputError(f"frames: expected a pandas DataFrame, got {type(frames).__name__}")
     columns = [*keys, "point", "x", "y"]
-    missing = [c for c in columns if c not in frames.columns]
-    if missing:
-        raise InputError(f"frames: missing column(s) {missing}; expected the frames table")
+    require_columns(frames, "frames", columns)
     rows = frames.loc[frames["point"].isin(points), columns]
     for column in ("x", "y"):
         values = rows[column]

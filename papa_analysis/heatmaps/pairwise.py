@@ -27,6 +27,7 @@ import pandas as pd
 from papa_analysis.errors import InputError, NotIdentifiableError
 from papa_analysis.heatmaps.emd import GROUNDS, emd_unit_mass, unit_mass
 from papa_analysis.heatmaps.signatures import Signatures
+from papa_analysis.inputs import require_columns
 from papa_analysis.parallel import default_jobs, parallel_map
 
 #: Pairs per parallel task: large enough to hide the cost of shipping a task.
@@ -58,9 +59,9 @@ def pairwise_emd(
     *,
     within: Sequence[str] = ("condition", "block"),
     ground: str = "cityblock",
-    jobs: int | None = None,
+    jobs: int | None = 1,
     executor: Executor | Any | None = None,
-    progress: bool = True,
+    progress: bool = False,
 ) -> pd.DataFrame:
     """EMD between every two signatures that share the values of the ``within`` columns.
 
@@ -72,15 +73,16 @@ def pairwise_emd(
         the columns ``unit`` and ``within``, and no unit may appear twice in a group.
     within : sequence of str, default ("condition", "block")
         Index columns defining the groups: ``("condition", "block")`` for the paper's
-        pair-level comparison, ``("agent_group", "block")`` for the individual level.
+        pair-level comparison, ``("agent_group", "block", "side")`` for the individual
+        level, as the report and the README do: only actors standing on the same side of
+        the table in the same block are compared (in HHI half of a block's humans stand on
+        each side while every HAI human starts on side A, so comparing across sides would
+        make HHI look variable by design alone).
     ground : {"cityblock", "euclidean"}, default "cityblock"
         Ground distance (see :func:`~papa_analysis.heatmaps.emd.emd`).
-    jobs : int, optional
-        Worker processes (default: all cores; 1 runs here).
-    executor : Executor or dask.distributed.Client, optional
-        Run on this executor instead (see :func:`papa_analysis.parallel.parallel_map`).
-    progress : bool, default True
-        Show a progress bar.
+    jobs, executor, progress : optional
+        As :func:`papa_analysis.parallel.parallel_map`, over chunks of pairs; ``progress``
+        shows a bar.
 
     Returns
     -------
@@ -112,7 +114,7 @@ def pairwise_emd(
     >>> counts[0, 0, 0] = counts[1, 3, 0] = counts[2, 0, 2] = 1
     >>> index = pd.DataFrame({"unit": ["S1", "S2", "S3"], "condition": "HHI", "block": 1})
     >>> s = Signatures(index, counts, *grid_edges((4, 4), extent=(0, 4, 0, 4)))
-    >>> pairwise_emd(s, jobs=1, progress=False)[["unit_i", "unit_j", "emd"]]
+    >>> pairwise_emd(s)[["unit_i", "unit_j", "emd"]]
       unit_i unit_j  emd
     0     S1     S2  3.0
     1     S1     S3  2.0
@@ -262,9 +264,7 @@ def mean_emd_per_unit(pairs: pd.DataFrame, *, across: str = "block") -> pd.DataF
 
 
 def _check_groups(table: pd.DataFrame, name: str, keys: list[str], other: list[str]) -> None:
-    missing = [c for c in [*keys, *other] if c not in table.columns]
-    if missing:
-        raise InputError(f"{name}: missing column(s) {missing}")
+    require_columns(table, name, [*keys, *other])
     for column in keys:
         empty = table[column].isna()
         if empty.any():

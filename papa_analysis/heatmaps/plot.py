@@ -6,6 +6,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
+import pandas as pd
 from matplotlib import colormaps
 from matplotlib.colors import LogNorm, Normalize
 from matplotlib.patches import Circle, Rectangle
@@ -13,7 +14,8 @@ from matplotlib.patches import Circle, Rectangle
 from papa_analysis.errors import InputError
 from papa_analysis.geometry import SIDES, TaskGeometry
 from papa_analysis.heatmaps.histogram import Histogram2D
-from papa_analysis.scalars import is_integer
+from papa_analysis.inputs import check_integer
+from papa_analysis.plotting import Plot, axes_or_new
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -31,13 +33,15 @@ TARGET_DRAW_COLORS: dict[str, str] = {
 
 
 @dataclass(frozen=True, eq=False)
-class HeatmapPlot:
-    """What :func:`plot_heatmap` drew.
+class HeatmapPlot(Plot):
+    """What :func:`plot_heatmap` drew: a :class:`~papa_analysis.plotting.Plot` with artists.
 
     Attributes
     ----------
     ax : matplotlib.axes.Axes
         The axes drawn on.
+    data : pandas.DataFrame
+        One row per cell: ``x_low, x_high, y_low, y_high`` (m) and ``count``.
     histogram : Histogram2D
         The histogram shown.
     mesh : matplotlib.collections.QuadMesh
@@ -52,7 +56,6 @@ class HeatmapPlot:
         The colour bar, when drawn.
     """
 
-    ax: Axes
     histogram: Histogram2D
     mesh: QuadMesh
     outline: Rectangle
@@ -63,14 +66,14 @@ class HeatmapPlot:
 
 def plot_heatmap(
     hist: Histogram2D,
-    ax: Axes | None = None,
+    *,
     geometry: TaskGeometry | None = None,
     n_colors: int = 64,
-    *,
     cmap: str = "viridis",
     log: bool = True,
     colorbar: bool = True,
     title: str | None = None,
+    ax: Axes | None = None,
 ) -> HeatmapPlot:
     """Draw a histogram of positions as a heat map over the table.
 
@@ -82,8 +85,6 @@ def plot_heatmap(
     hist : Histogram2D
         Counts to show (e.g. from
         :func:`~papa_analysis.heatmaps.histogram.trajectory_histogram`).
-    ax : matplotlib.axes.Axes, optional
-        Axes to draw on; default a new figure.
     geometry : TaskGeometry, optional
         Where the table, targets and rest positions are; default :class:`TaskGeometry()`.
     n_colors : int, default 64
@@ -98,11 +99,13 @@ def plot_heatmap(
         Add a colour bar labelled "samples per cell".
     title : str, optional
         Axes title.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on; default a new figure.
 
     Returns
     -------
     HeatmapPlot
-        The axes and every artist drawn, with the histogram.
+        The axes, the cells drawn and every artist, with the histogram.
 
     Raises
     ------
@@ -115,20 +118,16 @@ def plot_heatmap(
     >>> import matplotlib
     >>> matplotlib.use("Agg")
     >>> out = plot_heatmap(Histogram2D.empty("figure8"))
-    >>> out.mesh.get_array().shape, sorted(out.targets)
-    ((133, 150), ['B', 'G', 'M', 'R', 'Y'])
+    >>> out.mesh.get_array().shape, sorted(out.targets), len(out.data)
+    ((133, 150), ['B', 'G', 'M', 'R', 'Y'], 19950)
     """
     if not isinstance(hist, Histogram2D):
         raise InputError(f"hist: expected a Histogram2D, got {type(hist).__name__}")
-    if not (is_integer(n_colors) and n_colors >= 1):
-        raise InputError(f"n_colors: expected a positive integer, got {n_colors!r}")
+    check_integer(n_colors, "n_colors", minimum=1)
     if cmap not in colormaps:
         raise InputError(f"cmap: unknown matplotlib colour map {cmap!r}")
     geometry = geometry or TaskGeometry()
-    if ax is None:
-        import matplotlib.pyplot as plt  # only when asked for a figure: pyplot picks a backend
-
-        _, ax = plt.subplots(figsize=(8, 8 * geometry.table_width_m / geometry.table_length_m))
+    ax = axes_or_new(ax, (8, 8 * geometry.table_width_m / geometry.table_length_m))
     values = hist.counts.T.astype(np.float64)
     top = max(float(values.max()), 1.0)
     norm: Normalize = Normalize(vmin=0, vmax=top)
@@ -138,39 +137,78 @@ def plot_heatmap(
     levels = colormaps[cmap].resampled(n_colors)
     levels = levels.with_extremes(bad=levels(0))
     mesh = ax.pcolormesh(hist.x_edges, hist.y_edges, values, cmap=levels, norm=norm)
-    layout = draw_layout(ax, geometry, rest_color="white")
+    layout = draw_layout(geometry, rest_color="white", ax=ax)
     if title is not None:
         ax.set_title(title)
     bar = _colorbar(ax, mesh) if colorbar else None
-    return HeatmapPlot(ax, hist, mesh, layout.outline, layout.targets, layout.rests, bar)
+    nx, ny = hist.counts.shape
+    cells = pd.DataFrame(
+        {
+            "x_low": np.repeat(hist.x_edges[:-1], ny),
+            "x_high": np.repeat(hist.x_edges[1:], ny),
+            "y_low": np.tile(hist.y_edges[:-1], nx),
+            "y_high": np.tile(hist.y_edges[1:], nx),
+            "count": hist.counts.ravel(),
+        }
+    )
+    return HeatmapPlot(ax, cells, hist, mesh, layout.outline, layout.targets, layout.rests, bar)
 
 
 @dataclass(frozen=True, eq=False)
-class Layout:
-    """The table outline, target and rest-position circles drawn by :func:`draw_layout`."""
+class Layout(Plot):
+    """What :func:`draw_layout` drew: a :class:`~papa_analysis.plotting.Plot` with patches.
+
+    Attributes
+    ----------
+    ax : matplotlib.axes.Axes
+        The axes drawn on.
+    data : pandas.DataFrame
+        One row per shape: ``shape`` ("table", "target", "rest"), ``name`` (target colour
+        code or side), ``x``, ``y`` (its centre, or the table's corner at the origin) and
+        ``size`` (a circle's radius, the table's length), metres.
+    outline : matplotlib.patches.Rectangle
+        The table's outline.
+    targets : dict of str to matplotlib.patches.Circle
+        Target outlines by colour code.
+    rests : dict of str to matplotlib.patches.Circle
+        Rest-position outlines by side.
+    """
 
     outline: Rectangle
     targets: dict[str, Circle]
     rests: dict[str, Circle]
 
 
-def draw_layout(ax: Axes, geometry: TaskGeometry, *, rest_color: str = "0.3") -> Layout:
+def draw_layout(
+    geometry: TaskGeometry | None = None, *, rest_color: str = "0.3", ax: Axes | None = None
+) -> Layout:
     """Draw the table outline, the five targets and the two rest positions in table metres.
 
     Parameters
     ----------
-    ax : matplotlib.axes.Axes
-        Axes to draw on; its aspect is set equal and its axes labelled.
-    geometry : TaskGeometry
-        Where the table, targets and rest positions are.
+    geometry : TaskGeometry, optional
+        Where the table, targets and rest positions are; default :class:`TaskGeometry()`.
     rest_color : str
         Edge colour of the rest-position circles (white reads best over a heat map).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (default a new figure); its aspect is set equal and its axes
+        labelled.
 
     Returns
     -------
     Layout
-        The artists drawn.
+        The axes, a table of the shapes drawn, and their patches.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> drawn = draw_layout()
+    >>> drawn.data["shape"].value_counts().to_dict()
+    {'target': 5, 'rest': 2, 'table': 1}
     """
+    geometry = geometry or TaskGeometry()
+    ax = axes_or_new(ax, (8, 8 * geometry.table_width_m / geometry.table_length_m))
     outline = Rectangle(
         (0.0, 0.0), geometry.table_length_m, geometry.table_width_m, fill=False, ec="black", lw=1.5
     )
@@ -192,7 +230,13 @@ def draw_layout(ax: Axes, geometry: TaskGeometry, *, rest_color: str = "0.3") ->
     ax.set_aspect("equal")
     ax.set_xlabel("x (m): along the table")
     ax.set_ylabel("y (m): side A to side B")
-    return Layout(outline, targets, rests)
+    shapes = [("table", "", 0.0, 0.0, geometry.table_length_m)]
+    shapes += [
+        ("target", code, x, y, geometry.disc_radius_m) for code, (x, y) in geometry.targets.items()
+    ]
+    shapes += [("rest", side, *geometry.rest(side), geometry.hand_radius_m) for side in SIDES]
+    data = pd.DataFrame(shapes, columns=["shape", "name", "x", "y", "size"])
+    return Layout(ax, data, outline, targets, rests)
 
 
 def _colorbar(ax: Axes, mesh: QuadMesh) -> Colorbar:

@@ -16,6 +16,7 @@ from papa_analysis.heatmaps.histogram import (
     grid_edges,
     position_rows,
 )
+from papa_analysis.inputs import require_columns
 from papa_analysis.io.dataset import Dataset
 
 LEVELS: tuple[str, ...] = ("pair", "actor")
@@ -241,14 +242,6 @@ def dataset_signatures(
     )
 
 
-def _require(table: pd.DataFrame, name: str, columns: Sequence[str]) -> None:
-    if not isinstance(table, pd.DataFrame):
-        raise InputError(f"{name}: expected a pandas DataFrame, got {type(table).__name__}")
-    missing = [c for c in columns if c not in table.columns]
-    if missing:
-        raise InputError(f"{name}: missing column(s) {missing}")
-
-
 def _unique(table: pd.DataFrame, name: str, keys: list[str]) -> None:
     duplicated = table.duplicated(keys, keep=False)
     if duplicated.any():
@@ -258,7 +251,7 @@ def _unique(table: pd.DataFrame, name: str, keys: list[str]) -> None:
 
 def _units(blocks: pd.DataFrame, level: str, phases: Sequence[str] | None) -> pd.DataFrame:
     """One row per signature: the blocks, or their actors (one row per side)."""
-    _require(blocks, "blocks", [*_BLOCK_KEYS, "phase", "actor_A", "actor_B"])
+    require_columns(blocks, "blocks", [*_BLOCK_KEYS, "phase", "actor_A", "actor_B"])
     _unique(blocks, "blocks", list(_BLOCK_KEYS))
     if phases is not None:
         phases = [phases] if isinstance(phases, str) else list(phases)
@@ -294,11 +287,11 @@ def _add_descriptions(
 ) -> pd.DataFrame:
     """Add the session's condition and the actor's kind and agent-type group."""
     if sessions is not None:
-        _require(sessions, "sessions", ["session_id", "condition"])
+        require_columns(sessions, "sessions", ["session_id", "condition"])
         _unique(sessions, "sessions", ["session_id"])
         units = units.merge(sessions[["session_id", "condition"]], on="session_id", how="left")
     if level == "actor" and participants is not None:
-        _require(participants, "participants", ["participant_id", "kind"])
+        require_columns(participants, "participants", ["participant_id", "kind"])
         _unique(participants, "participants", ["participant_id"])
         units = units.merge(
             participants[["participant_id", "kind"]], on="participant_id", how="left"

@@ -14,6 +14,7 @@ import pandas as pd
 
 from papa_analysis.geometry import TaskGeometry
 from papa_analysis.heatmaps.histogram import Histogram2D, trajectory_histogram
+from papa_analysis.inputs import RandomState, check_random_state
 
 
 def _reach(rng: np.random.Generator, start: np.ndarray, end: np.ndarray) -> np.ndarray:
@@ -29,7 +30,7 @@ def _reach(rng: np.random.Generator, start: np.ndarray, end: np.ndarray) -> np.n
 
 
 def synthetic_hand_positions(
-    random_state: int | np.random.Generator | None = None,
+    random_state: RandomState = None,
     *,
     n_trials: int = 150,
     pass_rate: float = 0.3,
@@ -39,7 +40,7 @@ def synthetic_hand_positions(
 
     Parameters
     ----------
-    random_state : int or numpy.random.Generator, optional
+    random_state : int, numpy.random.Generator, SeedSequence or None
         Seed or generator; the same seed gives the same positions.
     n_trials : int, default 150
         Trials in the block.
@@ -58,7 +59,7 @@ def synthetic_hand_positions(
     >>> synthetic_hand_positions(1, n_trials=2).shape[1]
     2
     """
-    rng = np.random.default_rng(random_state)
+    rng = check_random_state(random_state)
     g = geometry or TaskGeometry()
     rest = {side: np.array(g.rest(side)) for side in ("A", "B")}
     targets = [np.array(xy) for xy in g.targets.values()]
@@ -82,7 +83,7 @@ def synthetic_hand_positions(
 
 
 def synthetic_histogram(
-    random_state: int | np.random.Generator | None = None,
+    random_state: RandomState = None,
     bins: tuple[int, int] | str = "signature",
     *,
     n_trials: int = 150,

@@ -29,6 +29,7 @@ from papa_analysis import __version__
 from papa_analysis.errors import InputError
 from papa_analysis.geometry import TaskGeometry
 from papa_analysis.importers.mapping import LENGTH_UNITS, closest
+from papa_analysis.inputs import is_finite_number
 from papa_analysis.io.checks import coerce_table
 from papa_analysis.io.dataset import Dataset, DatasetMeta
 from papa_analysis.io.problems import DatasetError
@@ -380,7 +381,7 @@ def _read_recording(motion: Path, points: dict[str, str] | None) -> pd.DataFrame
         time = data[latency[0]].to_numpy()
     else:
         rate = sidecar.get("SamplingFrequency")
-        if not (isinstance(rate, int | float) and rate > 0):
+        if not (is_finite_number(rate) and rate > 0):
             raise InputError(
                 f"{sidecar_path}: SamplingFrequency must be a positive number when there is "
                 f"no LATENCY channel, got {rate!r}"

@@ -18,7 +18,7 @@ import numpy as np
 
 from papa_analysis.errors import InputError
 from papa_analysis.geometry import TaskGeometry
-from papa_analysis.scalars import is_finite_number, is_integer
+from papa_analysis.inputs import is_finite_number, is_integer
 from papa_analysis.schema import table_schema
 
 #: Seconds per unit of the time column.

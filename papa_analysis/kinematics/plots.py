@@ -7,6 +7,8 @@ from typing import Any
 import pandas as pd
 
 from papa_analysis.errors import InputError
+from papa_analysis.inputs import require_columns
+from papa_analysis.plotting import Plot, axes_or_new
 
 _VALUE_COLUMNS = (
     "rel_time",
@@ -17,9 +19,10 @@ _VALUE_COLUMNS = (
     "ci_low",
     "ci_high",
 )
+_DRAWN_COLUMNS = ("rel_time", "mean_speed_m_s", "ci_low", "ci_high")
 
 
-def plot_speed_profile(group_profile: pd.DataFrame, ax: Any = None) -> pd.DataFrame:
+def plot_speed_profile(group_profile: pd.DataFrame, *, ax: Any = None) -> Plot:
     """Mean speed over normalised time with its confidence band (the paper's Figure 5 right).
 
     Parameters
@@ -32,9 +35,10 @@ def plot_speed_profile(group_profile: pd.DataFrame, ax: Any = None) -> pd.DataFr
 
     Returns
     -------
-    pandas.DataFrame
-        The rows drawn, with the grouping columns, ``rel_time``, ``mean_speed_m_s``,
-        ``ci_low`` and ``ci_high`` (the band is left out where it is NaN: one participant).
+    Plot
+        The axes, and the rows drawn: the grouping columns, ``rel_time``,
+        ``mean_speed_m_s``, ``ci_low`` and ``ci_high`` (the band is left out where it is
+        NaN: one participant).
 
     Raises
     ------
@@ -47,26 +51,17 @@ def plot_speed_profile(group_profile: pd.DataFrame, ax: Any = None) -> pd.DataFr
     >>> matplotlib.use("Agg")
     >>> g = pd.DataFrame({"subtask": "pickup-to-target", "rel_time": [0, 0.5, 1],
     ...     "mean_speed_m_s": [0, 1.2, 0], "ci_low": [0, 1.0, 0], "ci_high": [0, 1.4, 0]})
-    >>> len(plot_speed_profile(g))
+    >>> len(plot_speed_profile(g).data)
     3
     """
-    if not isinstance(group_profile, pd.DataFrame):
-        raise InputError(
-            f"plot_speed_profile: group_profile must be a DataFrame, got "
-            f"{type(group_profile).__name__}"
-        )
-    needed = ["rel_time", "mean_speed_m_s", "ci_low", "ci_high"]
-    missing = [c for c in needed if c not in group_profile.columns]
-    if missing:
-        raise InputError(
-            f"plot_speed_profile: group_profile lacks columns {missing}; pass group_profiles()"
-        )
+    require_columns(
+        group_profile,
+        "plot_speed_profile: group_profile (pass group_profiles())",
+        _DRAWN_COLUMNS,
+    )
     if group_profile.empty:
         raise InputError("plot_speed_profile: group_profile has no rows")
-    if ax is None:
-        import matplotlib.pyplot as plt  # deferred: importing pyplot is slow
-
-        _, ax = plt.subplots(figsize=(5, 3.5))
+    ax = axes_or_new(ax, (5, 3.5))
     keys = [c for c in group_profile.columns if c not in _VALUE_COLUMNS]
     groups = group_profile.groupby(keys, sort=True) if keys else [((), group_profile)]
     for key, g in groups:
@@ -80,4 +75,4 @@ def plot_speed_profile(group_profile: pd.DataFrame, ax: Any = None) -> pd.DataFr
     ax.set_xlim(0, 100)
     if keys:
         ax.legend(frameon=False, fontsize="small")
-    return group_profile[[*keys, *needed]]
+    return Plot(ax, group_profile[[*keys, *_DRAWN_COLUMNS]])

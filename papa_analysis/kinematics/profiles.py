@@ -24,6 +24,7 @@ from scipy import stats
 from papa_analysis.differentiate import central_difference
 from papa_analysis.errors import InputError
 from papa_analysis.geometry import SIDES
+from papa_analysis.inputs import is_finite_number, is_integer, require_columns
 from papa_analysis.kinematics.speed import Smooth, check_smooth, smooth_positions
 
 #: Segments needed columns (the others of the segments table are carried along).
@@ -296,7 +297,7 @@ def group_profiles(
     >>> float(g["mean_speed_m_s"].iloc[0]), round(float(g["ci_high"].iloc[0]), 4)
     (2.0, 4.4841)
     """
-    if not (isinstance(confidence, float | int) and 0 < confidence < 1):
+    if not (is_finite_number(confidence) and 0 < confidence < 1):
         raise InputError(f"group_profiles: confidence must be in (0, 1), got {confidence!r}")
     keys = _group_keys(profiles, by)
     per_person = participant_profiles(profiles, by=keys)
@@ -337,9 +338,11 @@ def _check_args(
     dims = list(dims)
     if not dims or len(set(dims)) != len(dims) or not set(dims) <= {"x", "y", "z"}:
         raise InputError(f"segment_profiles: dims must be distinct names among x, y, z, got {dims}")
-    _require(frames, ("session_id", "block", "time", "point", *dims), "frames")
-    _require(segments, SEGMENT_KEYS, "segments")
-    if not (isinstance(n_samples, int | np.integer) and n_samples >= 2):
+    require_columns(
+        frames, "segment_profiles: frames", ("session_id", "block", "time", "point", *dims)
+    )
+    require_columns(segments, "segment_profiles: segments", SEGMENT_KEYS)
+    if not (is_integer(n_samples) and n_samples >= 2):
         raise InputError(f"segment_profiles: n_samples must be an integer >= 2, got {n_samples!r}")
     check_smooth(smooth)
     bad_side = ~segments["side"].isin(SIDES)
@@ -359,16 +362,6 @@ def _check_args(
             f"(t_start, t_end) = {list(zip(start[rows].tolist(), end[rows].tolist(), strict=True))}"
         )
     return dims
-
-
-def _require(table: pd.DataFrame, columns: Sequence[str], name: str) -> None:
-    if not isinstance(table, pd.DataFrame):
-        raise InputError(
-            f"segment_profiles: {name} must be a DataFrame, got {type(table).__name__}"
-        )
-    missing = [c for c in columns if c not in table.columns]
-    if missing:
-        raise InputError(f"segment_profiles: {name} lacks columns {missing}")
 
 
 def _hand_samples(
@@ -502,9 +495,9 @@ def _group_keys(profiles: SegmentProfiles, by: Sequence[str]) -> list[str]:
             f"{type(profiles).__name__}"
         )
     keys = [by] if isinstance(by, str) else list(by)
-    missing = [c for c in [*keys, "participant_id"] if c not in profiles.segments.columns]
-    if missing:
-        raise InputError(f"profiles.segments lacks columns {missing} (needed to group)")
+    require_columns(
+        profiles.segments, "profiles.segments (grouped by them)", [*keys, "participant_id"]
+    )
     return keys
 
 

@@ -30,6 +30,7 @@ from scipy.signal import savgol_filter
 
 from papa_analysis.differentiate import central_difference
 from papa_analysis.errors import InputError
+from papa_analysis.inputs import is_finite_number, is_integer
 
 #: Smoothing specification: ``None`` or ``("savgol", window_s, polyorder)``.
 Smooth = tuple[str, float, int] | None
@@ -120,10 +121,10 @@ def check_smooth(smooth: Smooth) -> None:
         isinstance(smooth, tuple)
         and len(smooth) == 3
         and smooth[0] == "savgol"
-        and isinstance(smooth[1], int | float)
+        and is_finite_number(smooth[1])
         and np.isfinite(smooth[1])
         and smooth[1] > 0
-        and isinstance(smooth[2], int | np.integer)
+        and is_integer(smooth[2])
         and smooth[2] >= 0
     )
     if not ok:

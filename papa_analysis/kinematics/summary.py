@@ -15,6 +15,7 @@ from scipy import stats
 from papa_analysis.errors import InputError, NotIdentifiableError
 from papa_analysis.events.segments import SUBTASKS
 from papa_analysis.geometry import SIDES
+from papa_analysis.inputs import require_columns
 from papa_analysis.kinematics.profiles import SegmentProfiles
 
 #: The paper's movement results (section 2.2.2), keyed like :func:`peak_summary` rows.
@@ -178,13 +179,9 @@ def distance_speed_correlation(table: pd.DataFrame) -> pd.DataFrame:
     >>> round(float(distance_speed_correlation(t)["r"].iloc[0]), 3)
     0.995
     """
-    if not isinstance(table, pd.DataFrame):
-        raise InputError(
-            f"distance_speed_correlation: table must be a DataFrame, got {type(table).__name__}"
-        )
-    missing = [c for c in ("mean_distance_m", "mean_peak_speed_m_s") if c not in table.columns]
-    if missing:
-        raise InputError(f"distance_speed_correlation: table lacks columns {missing}")
+    require_columns(
+        table, "distance_speed_correlation: table", ["mean_distance_m", "mean_peak_speed_m_s"]
+    )
     both = table[["mean_distance_m", "mean_peak_speed_m_s"]].astype(float).dropna()
     if len(both) < 3:
         raise NotIdentifiableError(
@@ -223,9 +220,7 @@ def _valid_segments(
             f"{where}: expected SegmentProfiles or its segments table, got "
             f"{type(profiles).__name__}"
         )
-    missing = [c for c in (*labels, *numeric) if c not in table.columns]
-    if missing:
-        raise InputError(f"{where}: segments lack columns {missing}")
+    require_columns(table, f"{where}: segments", [*labels, *numeric])
     # segments with a note have NaN numbers; both tests leave them out
     keep = np.isfinite(table[list(numeric)].astype(float)).all(axis=1)
     if "note" in table.columns:

@@ -17,6 +17,7 @@ from numba.extending import register_jitable
 from numpy.typing import ArrayLike
 
 from papa_analysis.errors import InputError
+from papa_analysis.inputs import is_integer, require_columns
 
 #: The saddle-node value of ``|alpha|``: ``2 / (3 sqrt 3)``.
 CRITICAL_ALPHA: float = 2.0 / (3.0 * math.sqrt(3.0))
@@ -86,7 +87,7 @@ def integrate_decision(
     >>> float(integrate_decision(0.0, -0.5)) > 0  # a negative drive makes x positive: act
     True
     """
-    if not isinstance(n_steps, int | np.integer) or n_steps < 0:
+    if not is_integer(n_steps) or n_steps < 0:
         raise InputError(f"integrate_decision: n_steps must be an integer >= 0, got {n_steps!r}")
     if not (math.isfinite(step) and step > 0):
         raise InputError(f"integrate_decision: step must be > 0, got {step!r}")
@@ -220,7 +221,7 @@ def hysteresis_sweep(
     a = np.asarray(alphas, dtype=float).ravel()
     if a.size == 0 or not np.all(np.isfinite(a)):
         raise InputError(f"hysteresis_sweep: alphas must be a non-empty finite array, got {a!r}")
-    if not isinstance(updates_per_alpha, int) or updates_per_alpha < 1:
+    if not is_integer(updates_per_alpha) or updates_per_alpha < 1:
         raise InputError(
             "hysteresis_sweep: updates_per_alpha must be an integer >= 1, "
             f"got {updates_per_alpha!r}"
@@ -262,9 +263,7 @@ def switch_points(sweep: pd.DataFrame) -> pd.DataFrame:
     >>> switch_points(s)["alpha"].tolist()
     [0.5]
     """
-    missing = {"index", "alpha", "act"} - set(sweep.columns)
-    if missing:
-        raise InputError(f"switch_points: sweep lacks columns {sorted(missing)}")
+    require_columns(sweep, "switch_points: sweep", ["index", "alpha", "act"])
     act = sweep["act"].to_numpy(dtype=bool)
     changed = np.flatnonzero(act[1:] != act[:-1]) + 1
     return sweep.iloc[changed][["index", "alpha", "act"]].reset_index(drop=True)

@@ -13,7 +13,7 @@ from dataclasses import asdict, dataclass
 from typing import Any
 
 from papa_analysis.errors import InputError
-from papa_analysis.scalars import is_finite_number, is_integer
+from papa_analysis.inputs import is_finite_number, is_integer
 
 SOURCES: dict[str, str] = {
     "v_max_mps": (

@@ -11,6 +11,7 @@ from matplotlib.axes import Axes
 
 from papa_analysis.errors import InputError
 from papa_analysis.model.decision import CRITICAL_ALPHA, fixed_points, hysteresis_sweep, potential
+from papa_analysis.plotting import Plot, axes_or_new
 
 DEFAULT_ALPHAS: tuple[float, ...] = (-0.6, -0.3, 0.0, 0.3, 0.6)
 
@@ -20,7 +21,7 @@ def plot_potentials(
     *,
     x_range: tuple[float, float] = (-1.6, 1.6),
     ax: Axes | None = None,
-) -> pd.DataFrame:
+) -> Plot:
     """Draw ``V(x) = alpha x - x^2/2 + x^4/4`` for each alpha, as in the paper's Figure 2.
 
     Parameters
@@ -34,13 +35,13 @@ def plot_potentials(
 
     Returns
     -------
-    pandas.DataFrame
-        What was drawn: ``alpha, x, V``.
+    Plot
+        The axes, and the data drawn: ``alpha, x, V``.
 
     Examples
     --------
-    >>> data = plot_potentials([0.0])
-    >>> round(float(data["V"].min()), 3)
+    >>> drawn = plot_potentials([0.0])
+    >>> round(float(drawn.data["V"].min()), 3)
     -0.25
     """
     a = np.asarray(list(alphas), dtype=float)
@@ -48,7 +49,7 @@ def plot_potentials(
         raise InputError(f"plot_potentials: alphas must be non-empty and finite, got {a!r}")
     if not x_range[0] < x_range[1]:
         raise InputError(f"plot_potentials: x_range must be (low, high), got {x_range!r}")
-    ax = ax or plt.subplots(figsize=(6, 4))[1]
+    ax = axes_or_new(ax, (6, 4))
     x = np.linspace(*x_range, 401)
     rows = []
     colors = plt.get_cmap("coolwarm")(np.linspace(0, 1, a.size))
@@ -63,7 +64,7 @@ def plot_potentials(
         title="Decision potential for a sweep of α",
     )
     ax.legend(fontsize=8)
-    return pd.concat(rows, ignore_index=True)
+    return Plot(ax, pd.concat(rows, ignore_index=True))
 
 
 def plot_hysteresis(
@@ -72,7 +73,7 @@ def plot_hysteresis(
     n_values: int = 121,
     updates_per_alpha: int = 20,
     ax: Axes | None = None,
-) -> pd.DataFrame:
+) -> Plot:
     """Draw the fixed points against alpha and a sweep of alpha up then down.
 
     The sweep starts at ``x = 1`` (act) for ``alpha = -alpha_max`` and integrates from the
@@ -92,16 +93,22 @@ def plot_hysteresis(
 
     Returns
     -------
-    pandas.DataFrame
-        What was drawn: ``curve`` ("stable", "unstable", "sweep up", "sweep down"),
-        ``alpha``, ``x``.
+    Plot
+        The axes, and the data drawn: ``curve`` ("stable", "unstable", "sweep up",
+        "sweep down"), ``alpha``, ``x``.
+
+    Examples
+    --------
+    >>> drawn = plot_hysteresis(n_values=11)
+    >>> sorted(drawn.data["curve"].unique())
+    ['stable', 'sweep down', 'sweep up', 'unstable']
     """
     if not (np.isfinite(alpha_max) and alpha_max > CRITICAL_ALPHA):
         raise InputError(
             f"plot_hysteresis: alpha_max must exceed the critical {CRITICAL_ALPHA:.3f} for the "
             f"sweep to switch, got {alpha_max!r}"
         )
-    ax = ax or plt.subplots(figsize=(6, 4))[1]
+    ax = axes_or_new(ax, (6, 4))
     up = np.linspace(-alpha_max, alpha_max, n_values)
     sweep = hysteresis_sweep(
         np.concatenate([up, up[::-1]]), x0=1.0, updates_per_alpha=updates_per_alpha
@@ -133,4 +140,4 @@ def plot_hysteresis(
         title="Bistability and hysteresis (α_c = 2/(3√3))",
     )
     ax.legend(fontsize=8)
-    return pd.concat(parts, ignore_index=True)
+    return Plot(ax, pd.concat(parts, ignore_index=True))

@@ -31,10 +31,14 @@ from papa_analysis.report.render import write_outputs
 
 @dataclass
 class Context:
-    """What stages share: options, and results one stage computes for later ones."""
+    """What stages share: options, and results one stage computes for later ones.
 
-    seed: int = 0
-    jobs: int | None = None
+    ``random_state`` is the one integer seed every stage passes, unchanged, to each random
+    step (see :func:`papa_analysis.report.study.report_dataset`).
+    """
+
+    random_state: int = 0
+    jobs: int | None = 1
     options: dict[str, Any] = field(default_factory=dict)
     shared: dict[str, Any] = field(default_factory=dict)
 
@@ -72,7 +76,7 @@ def build_report(
     *,
     context: Context | None = None,
     dataset_path: str | Path | None = None,
-    progress: bool = True,
+    progress: bool = False,
 ) -> ReportResult:
     """Run ``stages`` on ``dataset`` and write the report under ``out``.
 
@@ -89,7 +93,7 @@ def build_report(
         Seed, jobs and options shared by the stages.
     dataset_path : str or Path, optional
         Folder the dataset was loaded from, hashed into the provenance.
-    progress : bool
+    progress : bool, default False
         Show a progress bar per stage.
 
     Returns
@@ -122,7 +126,9 @@ def build_report(
     timings_df = pd.DataFrame(timings)
     sections.insert(0, _comparison_section(sections, dataset))
     sections.append(_warnings_section(warnings_df))
-    write_outputs(out, f"papa-analysis report: {dataset.meta.name}", _banner(dataset), sections)
+    write_outputs(
+        out, f"papa-analysis report: {dataset.meta.name}", _banner(dataset, ctx), sections
+    )
     provenance = {
         "papa_analysis_version": __version__,
         "python": platform.python_version(),
@@ -130,7 +136,7 @@ def build_report(
         "dataset_simulated": dataset.meta.simulated,
         "dataset_hash": dataset_hash(dataset_path) if dataset_path else None,
         "dataset_provenance": dataset.meta.provenance,
-        "seed": ctx.seed,
+        "seed": ctx.random_state,
         "options": ctx.options,
         "timings_s": {r["stage"]: round(r["seconds"], 3) for r in timings},
     }
@@ -148,15 +154,18 @@ def dataset_hash(path: str | Path) -> str:
     return digest.hexdigest()
 
 
-def _banner(dataset: Dataset) -> str:
+def _banner(dataset: Dataset, ctx: Context) -> str:
+    seeds = f"Every random step of the analyses uses seed {ctx.random_state}."
     if dataset.meta.simulated:
         seed = dataset.meta.provenance.get("seed", "?")
         return (
             f"These are SIMULATED data (papa_analysis.simulate, seed {seed}), not the study's "
             "recordings: agreement with the paper shows the model and the analyses are "
-            "consistent, not that the study replicates."
+            f"consistent, not that the study replicates. {seeds}"
         )
-    return "These are recorded data; the paper's values are shown beside them for comparison."
+    return (
+        "These are recorded data; the paper's values are shown beside them for comparison. " + seeds
+    )
 
 
 def _comparison_section(sections: Sequence[Section], dataset: Dataset) -> Section:

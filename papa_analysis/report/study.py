@@ -7,6 +7,7 @@ import json
 from pathlib import Path
 
 from papa_analysis import __version__
+from papa_analysis.inputs import RandomState, check_integer, check_random_state, is_integer
 from papa_analysis.io import load_dataset, save_dataset
 from papa_analysis.report.runner import Context, ReportResult, Stage, build_report
 from papa_analysis.report.sections import decisions, hai, model, movement, passes, published
@@ -26,9 +27,9 @@ def report_dataset(
     data: str | Path,
     out: str | Path | None = None,
     *,
-    seed: int = 0,
-    jobs: int | None = None,
-    progress: bool = True,
+    random_state: RandomState = 0,
+    jobs: int | None = 1,
+    progress: bool = False,
 ) -> ReportResult:
     """Load the dataset folder ``data`` and write its report.
 
@@ -38,11 +39,17 @@ def report_dataset(
         Dataset folder.
     out : str or Path, optional
         Output folder; default ``reports/<dataset name>/``.
-    seed : int
-        Seed of every random step (gap-statistic reference sets, bootstrap, ...).
+    random_state : int, numpy.random.Generator, SeedSequence or None, default 0
+        The one seed of every random step: the gap statistic's reference sets, the C4.5
+        cross-validation folds (Weka's ``-s``) and the fits' starts, folds and bootstrap all
+        get this same integer. A Generator, a SeedSequence or ``None`` first draws that
+        integer (:func:`report_seed`); either way it is printed in the report's
+        methods and recorded in ``provenance.json`` as ``seed``, so the report can be
+        rebuilt.
     jobs : int, optional
-        Worker processes for the parallel steps; default all cores.
-    progress : bool
+        Worker processes for the parallel steps (default 1, this process; ``None``: all
+        cores).
+    progress : bool, default False
         Progress bar per stage.
 
     Returns
@@ -51,21 +58,43 @@ def report_dataset(
     """
     dataset = load_dataset(data)
     target = Path(out) if out is not None else Path("reports") / dataset.meta.name
-    ctx = Context(seed=seed, jobs=jobs, options={"data": str(data)})
+    ctx = Context(random_state=report_seed(random_state), jobs=jobs, options={"data": str(data)})
     return build_report(dataset, target, STAGES, context=ctx, dataset_path=data, progress=progress)
 
 
-def ensure_default_study(path: str | Path, *, seed: int, jobs: int | None = None) -> bool:
+def report_seed(random_state: RandomState) -> int:
+    """The integer seed a report uses for every random step, from any ``random_state``.
+
+    An int is used as given; a Generator, a SeedSequence or ``None`` (fresh entropy) draws
+    one in ``[0, 2**31)``, which the report then records.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> report_seed(2019)
+    2019
+    >>> report_seed(np.random.default_rng(5)) == report_seed(np.random.default_rng(5))
+    True
+    """
+    if is_integer(random_state):
+        return check_integer(random_state, "random_state", minimum=0)
+    return int(check_random_state(random_state).integers(2**31))
+
+
+def ensure_default_study(path: str | Path, *, random_state: int, jobs: int | None = 1) -> bool:
     """Simulate the default study into ``path`` unless the same one is already there.
 
-    A stamp file beside the folder (``<path>.stamp.json``) records the seed and a hash of the
-    model and simulator source; the cached study is reused only when both match, so editing
-    the simulator invalidates it. Returns True when it simulated.
+    A stamp file beside the folder (``<path>.stamp.json``) records the seed
+    (``random_state``, an int so that the cache can be keyed on it) and a hash of the model
+    and simulator source; the cached study is reused only when both match, so editing the
+    simulator invalidates it. ``jobs`` is as in :func:`papa_analysis.simulate.simulate_study`.
+    Returns True when it simulated.
     """
     from papa_analysis.simulate import simulate_study  # the report itself never needs it
 
     target = Path(path)
     stamp = target.with_name(target.name + ".stamp.json")
+    seed = check_integer(random_state, "ensure_default_study: random_state", minimum=0)
     wanted = {"seed": seed, "papa_analysis": __version__, "source": _simulator_fingerprint()}
     if (target / "datapackage.json").is_file() and stamp.is_file():
         try:
@@ -73,7 +102,7 @@ def ensure_default_study(path: str | Path, *, seed: int, jobs: int | None = None
                 return False
         except json.JSONDecodeError:
             pass  # a damaged stamp only means simulating again
-    dataset = simulate_study(seed=seed, jobs=jobs, progress=True, name="default-study")
+    dataset = simulate_study(random_state=seed, jobs=jobs, progress=True, name="default-study")
     save_dataset(dataset, target, overwrite=True)
     stamp.write_text(json.dumps(wanted, indent=2) + "\n")
     return True

@@ -16,8 +16,8 @@ from typing import Any
 import numpy as np
 
 from papa_analysis.errors import InputError
+from papa_analysis.inputs import is_finite_number, is_integer
 from papa_analysis.model.params import DecisionParams, MovementParams
-from papa_analysis.scalars import is_finite_number
 
 SOURCES: dict[str, str] = {
     "papa height_m": "assumption: the mean height of the simulated population (1.70 m)",
@@ -408,7 +408,7 @@ class HumanPopulation:
         gamma = self.pickup_height_exponent
         checks["pickup_height_exponent"] = (gamma, is_finite_number(gamma), "a finite number")
         low, high = self.age_years
-        ok = isinstance(low, int) and isinstance(high, int) and 0 <= low <= high
+        ok = is_integer(low) and is_integer(high) and 0 <= low <= high
         checks["age_years"] = ((low, high), ok, "(low, high) integers with 0 <= low <= high")
         _check("HumanPopulation", checks)
 

@@ -17,7 +17,7 @@ import pandas as pd
 
 from papa_analysis.errors import InputError
 from papa_analysis.geometry import TARGET_COLORS, TaskGeometry
-from papa_analysis.scalars import is_finite_number, is_integer
+from papa_analysis.inputs import is_finite_number, is_integer
 
 SOURCES: dict[str, str] = {
     "n_blocks": "paper, section 2.1.4: two experimental blocks",
@@ -161,7 +161,7 @@ class Protocol:
             need(name, pos(getattr(self, name)), "a finite number > 0")
         for name in ("update_jitter", "log_jitter"):
             v = getattr(self, name)
-            need(name, isinstance(v, int | float) and 0 <= v < 1, "in [0, 1)")
+            need(name, is_finite_number(v) and 0 <= v < 1, "in [0, 1)")
         need("first_appear_s", pos(self.first_appear_s), "a finite number > 0")
         low, high = self.iti_s
         need("iti_s", pos(low) and pos(high) and low <= high, "(low, high) with 0 < low <= high")
@@ -266,7 +266,7 @@ def trial_schedule(
     >>> s["color"].value_counts().tolist()
     [2, 2, 2, 2, 2]
     """
-    if not (isinstance(n_trials, int | np.integer) and n_trials >= 1):
+    if not (is_integer(n_trials) and n_trials >= 1):
         raise InputError(f"trial_schedule: n_trials must be an integer >= 1, got {n_trials!r}")
     (x0, x1), (y0, y1) = geometry.appearance_x_m, geometry.appearance_y_m
     if layout == "random":

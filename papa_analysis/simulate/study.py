@@ -19,9 +19,9 @@ import pandas as pd
 from papa_analysis import __version__
 from papa_analysis.errors import InputError
 from papa_analysis.geometry import SIDES, TARGET_COLORS, TaskGeometry
+from papa_analysis.inputs import RandomState, is_finite_number, is_integer, seed_sequence
 from papa_analysis.io.dataset import Dataset, DatasetMeta
 from papa_analysis.parallel import parallel_map, spawn_seeds
-from papa_analysis.scalars import is_integer
 from papa_analysis.simulate import kernel as K
 from papa_analysis.simulate.actors import ActorParams, HumanPopulation, papa_actor
 from papa_analysis.simulate.protocol import Protocol, pass_points, trial_schedule
@@ -93,7 +93,7 @@ class StudyConfig:
                 f"expected some of {list(CONDITIONS)}"
             )
         for cond, shift in self.sigma_s_shift.items():
-            if not (isinstance(shift, int | float) and math.isfinite(shift)):
+            if not (is_finite_number(shift)):
                 raise InputError(
                     f"StudyConfig: sigma_s_shift[{cond!r}] must be a finite number, got {shift!r}"
                 )
@@ -116,7 +116,7 @@ def simulate_session(
     session_id: str = "s01",
     condition: str = "HHI",
     *,
-    seed: int | np.random.SeedSequence | None = None,
+    random_state: RandomState = None,
     config: StudyConfig | None = None,
 ) -> Dataset:
     """Simulate one session.
@@ -127,8 +127,10 @@ def simulate_session(
         Identifier (letters, digits, ``_ . -``).
     condition : {"HHI", "HAI-deception", "HAI-informed"}
         Two simulated humans, or a simulated human with PAPA.
-    seed : int or SeedSequence, optional
-        Random seed; ``None`` draws fresh entropy (recorded in the provenance).
+    random_state : int, numpy.random.Generator, SeedSequence or None
+        Random state (:func:`papa_analysis.inputs.seed_sequence`); the root's entropy is
+        recorded in the provenance as ``seed``, so ``None`` (fresh entropy) or a Generator
+        still gives a dataset that can be simulated again.
     config : StudyConfig, optional
         Protocol, geometry and actors; default :class:`StudyConfig`.
 
@@ -146,20 +148,20 @@ def simulate_session(
     Examples
     --------
     >>> from papa_analysis.simulate.protocol import Protocol
-    >>> ds = simulate_session("s01", "HAI-informed", seed=1,
+    >>> ds = simulate_session("s01", "HAI-informed", random_state=1,
     ...                       config=StudyConfig(protocol=Protocol(n_blocks=1, n_trials=5)))
     >>> ds.participants["kind"].tolist()
     ['human', 'agent']
     """
     config = StudyConfig() if config is None else config
     _check_condition(condition)
-    root, entropy = _root_seed(seed)
+    root = seed_sequence(random_state)
     tables, actors = _simulate(session_id, condition, root, config)
     return _dataset(
         [tables],
         actors,
         config,
-        entropy,
+        root.entropy,
         {"sessions": [[session_id, condition]]},
         "simulated-session",
     )
@@ -170,9 +172,9 @@ def simulate_study(
     n_hhi: int = 10,
     n_deception: int = 10,
     n_informed: int = 10,
-    seed: int | None = None,
+    random_state: RandomState = None,
     config: StudyConfig | None = None,
-    jobs: int | None = None,
+    jobs: int | None = 1,
     executor: Any = None,
     progress: bool = False,
     name: str = "simulated-study",
@@ -185,18 +187,17 @@ def simulate_study(
     ----------
     n_hhi, n_deception, n_informed : int
         Sessions per condition (session ids ``hhi01...``, ``dec01...``, ``inf01...``).
-    seed : int, optional
+    random_state : int, numpy.random.Generator, SeedSequence or None
         Study seed. Session ``k`` (in the order HHI, deception, informed) uses child ``k`` of
         :func:`papa_analysis.parallel.spawn_seeds`, so results do not depend on ``jobs``.
-        ``None`` draws fresh entropy (recorded in the provenance).
+        The root's entropy is recorded in the provenance as ``seed`` (also for ``None``,
+        fresh entropy, and for a Generator, which is advanced by one draw).
     config : StudyConfig, optional
         Protocol, geometry and actors.
-    jobs : int, optional
-        Worker processes (default all cores; 1 = this process).
-    executor : Executor, optional
-        Run sessions on this executor instead (e.g. a ``dask.distributed.Client``).
-    progress : bool
-        Show a progress bar over sessions.
+    jobs, executor, progress : optional
+        As :func:`papa_analysis.parallel.parallel_map`, over sessions: ``jobs`` worker
+        processes (default 1, this process; ``None`` all cores), or an ``executor`` such as
+        a ``dask.distributed.Client``; ``progress`` shows a bar.
     name : str
         Dataset name.
 
@@ -214,7 +215,7 @@ def simulate_study(
     --------
     >>> from papa_analysis.simulate.protocol import Protocol
     >>> cfg = StudyConfig(protocol=Protocol(n_blocks=1, n_trials=5))
-    >>> ds = simulate_study(n_hhi=1, n_deception=1, n_informed=0, seed=3, config=cfg, jobs=1)
+    >>> ds = simulate_study(n_hhi=1, n_deception=1, n_informed=0, random_state=3, config=cfg)
     >>> ds.sessions["condition"].tolist()
     ['HHI', 'HAI-deception']
     """
@@ -227,12 +228,8 @@ def simulate_study(
             )
     if sum(counts.values()) == 0:
         raise InputError("simulate_study: at least one session is needed (all counts are 0)")
-    if seed is not None and not (isinstance(seed, int | np.integer) and seed >= 0):
-        raise InputError(
-            f"simulate_study: seed must be a non-negative integer or None, got {seed!r}"
-        )
     specs = [(f"{PREFIXES[cond]}{k + 1:02d}", cond) for cond, n in counts.items() for k in range(n)]
-    root, entropy = _root_seed(seed)
+    root = seed_sequence(random_state)
     seeds = spawn_seeds(root, len(specs))
     work = [(sid, cond, s, config) for (sid, cond), s in zip(specs, seeds, strict=True)]
     results = parallel_map(
@@ -246,7 +243,7 @@ def simulate_study(
     for _, a in results:
         actors.update(a)
     design = {"sessions": [list(s) for s in specs], "counts": counts}
-    return _dataset([t for t, _ in results], actors, config, entropy, design, name)
+    return _dataset([t for t, _ in results], actors, config, root.entropy, design, name)
 
 
 def _simulate_task(
@@ -258,13 +255,6 @@ def _simulate_task(
 def _check_condition(condition: str) -> None:
     if condition not in CONDITIONS:
         raise InputError(f"unknown condition {condition!r}; expected one of {list(CONDITIONS)}")
-
-
-def _root_seed(seed: int | np.random.SeedSequence | None) -> tuple[np.random.SeedSequence, Any]:
-    if isinstance(seed, np.random.SeedSequence):
-        return seed, seed.entropy
-    root = np.random.SeedSequence(seed)
-    return root, root.entropy
 
 
 def _simulate(

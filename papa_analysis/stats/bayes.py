@@ -56,7 +56,7 @@ import pandas as pd
 from scipy import integrate, optimize, special
 
 from papa_analysis.errors import InputError, NotIdentifiableError
-from papa_analysis.scalars import is_finite_number
+from papa_analysis.inputs import is_finite_number
 from papa_analysis.stats.summary import GroupSummary
 
 #: Named prior scales of ``BayesFactor``'s fixed effects (``rscaleFixed``).

@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 
 from papa_analysis.errors import InputError
-from papa_analysis.stats._inputs import finite_column, require_columns, require_frame
+from papa_analysis.inputs import finite_column, require_columns, require_frame
 
 
 def describe_groups(data: pd.DataFrame, dv: str, between: str | Sequence[str]) -> pd.DataFrame:

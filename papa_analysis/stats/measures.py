@@ -16,8 +16,8 @@ import numpy as np
 import pandas as pd
 
 from papa_analysis.errors import InputError, PapaError
+from papa_analysis.inputs import require_columns, require_frame
 from papa_analysis.schema import table_schema
-from papa_analysis.stats._inputs import require_columns, require_frame
 from papa_analysis.stats.anova import anova, tukey
 from papa_analysis.stats.bayes import bayes_anova
 from papa_analysis.stats.describe import describe_groups

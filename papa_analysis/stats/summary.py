@@ -14,13 +14,7 @@ import numpy as np
 import pandas as pd
 
 from papa_analysis.errors import InputError
-from papa_analysis.stats._inputs import (
-    finite_column,
-    group_levels,
-    require_columns,
-    require_frame,
-    rows_text,
-)
+from papa_analysis.inputs import finite_column, require_columns, require_frame, rows_text
 
 #: Columns of a summary table (besides the group label column).
 SUMMARY_COLUMNS: tuple[str, ...] = ("n", "mean", "sd")
@@ -306,3 +300,10 @@ def combine_groups(summary: pd.DataFrame, *, name: str = "combined") -> pd.DataF
             "se": [sd / np.sqrt(s.n_total)],
         }
     )
+
+
+def group_levels(labels: pd.Series) -> list[Hashable]:
+    """Group order: a categorical's categories, else order of first appearance."""
+    if isinstance(labels.dtype, pd.CategoricalDtype):
+        return list(labels.cat.categories)
+    return list(pd.unique(labels))

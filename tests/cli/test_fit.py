@@ -16,7 +16,7 @@ pytestmark = pytest.mark.filterwarnings("ignore::papa_analysis.fit.fit.FitWarnin
 @pytest.fixture(scope="module")
 def study(tmp_path_factory):
     config = StudyConfig(protocol=Protocol(n_trials=40))
-    ds = simulate_study(n_hhi=2, n_deception=1, n_informed=0, seed=5, config=config, jobs=1)
+    ds = simulate_study(n_hhi=2, n_deception=1, n_informed=0, random_state=5, config=config, jobs=1)
     path = tmp_path_factory.mktemp("fit") / "study"
     save_dataset(ds, path)
     return path

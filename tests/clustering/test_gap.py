@@ -203,8 +203,8 @@ def test_bad_input(points, kwargs, match):
         (([1, 2], [0.1]), "same length"),
         (([1, np.nan], [0.1, 0.1]), "finite"),
         (([1, 2], [0.1, -0.1]), "se must be >= 0"),
-        (([1, 2], [0.1, 0.1], "firstSEmax", -1), "se_factor must be >= 0"),
-        (([1, 2], [0.1, 0.1], "best"), "method must be one of"),
+        (([1, 2], [0.1, 0.1], "firstSEmax", -1), "se_factor must be a number >= 0"),
+        (([1, 2], [0.1, 0.1], "best"), "rule must be one of"),
     ],
 )
 def test_max_se_bad_input(args, match):
@@ -214,13 +214,16 @@ def test_max_se_bad_input(args, match):
 
 def test_choose_k_bad_input():
     good = pd.DataFrame({"k": [1, 2], "gap": [0.1, 0.2], "s_k": [0.1, 0.1]})
-    with pytest.raises(InputError, match="must be a DataFrame"):
+    with pytest.raises(InputError, match="expected a pandas DataFrame"):
         choose_k(good.to_numpy())
-    with pytest.raises(InputError, match=r"lacks columns \['s_k'\]"):
+    with pytest.raises(InputError, match=r"lacks column\(s\) \[.s_k.\]"):
         choose_k(good.drop(columns="s_k"))
     with pytest.raises(InputError, match="repeated k"):
         choose_k(pd.concat([good, good]))
     with pytest.raises(InputError, match=r"k = 1 \.\. m, got k = \[2\]"):
         choose_k(good.assign(gap=[np.nan, 0.2]))
-    with pytest.raises(InputError, match="method must be one of"):
+    # the errors name choose_k's own arguments, not those of the max_se it calls
+    with pytest.raises(InputError, match=r"^choose_k: rule must be one of .*, got 'largest'$"):
         choose_k(good, "largest")
+    with pytest.raises(InputError, match=r"^choose_k: se_factor must be a number >= 0"):
+        choose_k(good, "firstSEmax", -1)

@@ -204,7 +204,7 @@ def test_mean_pass_location():
 @pytest.mark.parametrize(
     ("change", "kwargs", "match"),
     [
-        (lambda t: t.drop(columns="release_y"), {}, r"trials lacks columns \['release_y'\]"),
+        (lambda t: t.drop(columns="release_y"), {}, r"trials lacks column\(s\) \['release_y'\]"),
         (lambda t: t.assign(passed="yes"), {}, "'passed' must be boolean"),
         (
             lambda t: t.assign(release_x=t["release_x"].where(t["trial"] != 3)),
@@ -217,7 +217,7 @@ def test_mean_pass_location():
         (lambda t: t, {"k_max": 0}, "k_max must be an integer >= 1"),
         (lambda t: t, {"n_init": 0}, "n_init must be an integer >= 1"),
         (lambda t: t, {"blocks": BLOCKS.iloc[:2]}, r"not in blocks: \[\('S2', 1\)"),
-        (lambda t: t, {"blocks": BLOCKS.drop(columns="phase")}, "blocks lacks columns"),
+        (lambda t: t, {"blocks": BLOCKS.drop(columns="phase")}, "blocks lacks column"),
     ],
 )
 def test_bad_input(change, kwargs, match):
@@ -228,7 +228,7 @@ def test_bad_input(change, kwargs, match):
 def test_bad_input_other_functions():
     with pytest.raises(InputError, match="geometry must be a TaskGeometry"):
         mean_pass_location(_trials(), {"rest_A_m": (0, 0)})
-    with pytest.raises(InputError, match="trials must be a pandas DataFrame"):
+    with pytest.raises(InputError, match="trials: expected a pandas DataFrame"):
         mean_pass_location(_trials().to_numpy(), TaskGeometry())
-    with pytest.raises(InputError, match=r"gaps lacks columns \['gap'\]"):
+    with pytest.raises(InputError, match=r"gaps lacks column\(s\) \['gap'\]"):
         figure4_data(pd.DataFrame({"side": ["A"], "k": [1]}))

@@ -25,7 +25,9 @@ _BODY = {"height_A", "height_B", "arm_length_A", "arm_length_B", "waist_height_A
 def _study():
     # Six simulated HHI pairs, two blocks of 100 trials (about 1 s to simulate).
     config = StudyConfig(protocol=Protocol(n_trials=100))
-    return simulate_study(n_hhi=6, n_deception=0, n_informed=0, seed=3, config=config, jobs=1)
+    return simulate_study(
+        n_hhi=6, n_deception=0, n_informed=0, random_state=3, config=config, jobs=1
+    )
 
 
 def test_pickup_tree_uses_hand_distances():
@@ -63,7 +65,7 @@ def test_default_study_pickup_tree_keeps_body_size():
     # `make report` simulates them) the pick-up tree keeps the hand distances and body size,
     # as the paper's does (section 2.2.1). With the model's delta proportional to height for
     # the humans too, body size cancels from equation (6) and this failed.
-    study = simulate_study(n_hhi=10, n_deception=0, n_informed=0, seed=2019, jobs=1)
+    study = simulate_study(n_hhi=10, n_deception=0, n_informed=0, random_state=2019, jobs=1)
     result = decision_tree_analysis(study, "pickup", random_state=2019)
     kept = set(result.attributes["attribute"])
     assert {"hand_disc_distance_A", "hand_disc_distance_B"} <= kept

@@ -120,8 +120,8 @@ def test_any_sklearn_classifier_and_object_columns_fixed_on_all_rows():
     [
         ({"n_folds": 1}, "n_folds: must be between 2 and the number of rows"),
         ({"n_folds": 11}, r"between 2 and the number of rows \(10\)"),
-        ({"n_folds": 2.0}, "n_folds: must be an integer"),
-        ({"random_state": "seed"}, "random_state: must be an int or a numpy Generator"),
+        ({"n_folds": 2.0}, "n_folds must be an integer"),
+        ({"random_state": "seed"}, "random_state: expected a non-negative int, a numpy Generator"),
         ({"y": [0, 1] * 4}, "y: got 8 labels but X has 10 rows"),
         ({"y": None}, "y: got None"),
         ({"y": [0, 1] * 4 + [None, 1]}, r"missing class label .* row\(s\) \[8\]"),

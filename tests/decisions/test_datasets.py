@@ -181,9 +181,9 @@ def test_decision_table_and_candidates(example):
 def test_bad_inputs(example):
     with pytest.raises(InputError, match="max_lag_s"):
         pickup_decisions(example, max_lag_s=0)
-    with pytest.raises(InputError, match=r"frames: missing column\(s\) \['x'\]"):
+    with pytest.raises(InputError, match=r"frames lacks column\(s\) \['x'\]"):
         pickup_decisions(example.with_tables(frames=example.frames.drop(columns=["x"])))
-    with pytest.raises(InputError, match=r"trials: missing column\(s\) \['appear_time'\]"):
+    with pytest.raises(InputError, match=r"trials lacks column\(s\) \['appear_time'\]"):
         pickup_decisions(example.with_tables(trials=example.trials.drop(columns=["appear_time"])))
     bad = example.trials.assign(color="X")
     with pytest.raises(InputError, match="unknown colour"):
@@ -213,7 +213,7 @@ def _nobody_picks_up(ds):
 
 def test_participant_problems(example):
     people = example.participants.drop(columns=["arm_length_m"])
-    with pytest.raises(InputError, match=r"participants: missing column\(s\) \['arm_length_m'\]"):
+    with pytest.raises(InputError, match=r"participants lacks column\(s\) \['arm_length_m'\]"):
         pickup_decisions(example.with_tables(participants=people))
     stranger = example.blocks.copy()
     stranger.loc[0, "actor_A"] = "P99"

@@ -104,8 +104,8 @@ def test_array_input_gets_x_names_and_is_deterministic():
     ("kwargs", "match"),
     [
         ({"threshold": 1.5}, r"threshold: must be a proportion in \[0, 1\]"),
-        ({"min_features": -1}, "min_features: must be an integer >= 0"),
-        ({"random_state": 1.5}, "random_state: must be an int or a numpy Generator"),
+        ({"min_features": -1}, "min_features must be an integer >= 0"),
+        ({"random_state": 1.5}, "random_state: expected a non-negative int, a numpy Generator"),
         ({"min_num_obj": 0}, "min_num_obj: must be an integer >= 1"),
         ({"X": pd.DataFrame([[1, 2]] * 4, columns=["a", "a"])}, r"repeated: \['a'\]"),
         ({"X": np.zeros(4)}, "X: expected a 2-D table"),

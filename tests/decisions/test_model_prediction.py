@@ -191,7 +191,7 @@ def test_predict_passes_per_holder():
     assert custom["alpha"].iloc[0] == pytest.approx(2.0 - 0.9 / 0.56)
     with pytest.raises(InputError, match="delta_s"):
         predict_passes(t, delta_s=0)
-    with pytest.raises(InputError, match="missing column"):
+    with pytest.raises(InputError, match="lacks column"):
         predict_passes(t.drop(columns=["holder_id"]))
 
 
@@ -242,7 +242,7 @@ def test_model_prediction_on_a_dataset():
     table = result.predictions
     with pytest.raises(InputError, match="decision"):
         model_prediction(ds, "drop")
-    with pytest.raises(InputError, match="missing column"):
+    with pytest.raises(InputError, match="lacks column"):
         model_prediction(pd.DataFrame({"session_id": ["s"]}))
     with pytest.raises(InputError, match="expected a DataFrame"):
         predict_pickups([1, 2, 3])

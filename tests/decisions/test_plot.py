@@ -18,7 +18,9 @@ def test_nodes_match_the_text_tree():
     y = np.where((x["a"] > 0.5) & (x["kind"] == "p"), "yes", "no")
     clf = C45Classifier(min_num_obj=5).fit(x, y)
     fig, ax = plt.subplots()
-    nodes = plot_tree(clf, ax=ax)
+    drawn = plot_tree(clf, ax=ax)
+    assert drawn.ax is ax
+    nodes = drawn.data
     leaves = nodes[nodes["kind"] == "leaf"]
     assert len(leaves) == clf.n_leaves_
     assert len(nodes) == clf.tree_size_
@@ -33,7 +35,7 @@ def test_nodes_match_the_text_tree():
 
 def test_single_leaf_and_bad_input():
     clf = C45Classifier().fit([[0.0], [0.0], [1.0]], ["a", "a", "a"])
-    nodes = plot_tree(clf)
+    nodes = plot_tree(clf).data
     assert nodes["kind"].tolist() == ["leaf"]
     with pytest.raises(InputError, match="expected a C45Classifier"):
         plot_tree("tree")

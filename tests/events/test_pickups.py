@@ -96,7 +96,7 @@ def test_simulated_study_agreement():
         n_hhi=1,
         n_deception=1,
         n_informed=0,
-        seed=3,
+        random_state=3,
         config=StudyConfig(protocol=Protocol(n_blocks=2, n_trials=60)),
         jobs=1,
     )
@@ -232,7 +232,7 @@ def test_bad_tables(block):
         _events(frames.assign(holder="C"), trials)
     with pytest.raises(InputError, match=r"column 'time' is missing in row\(s\) \[1\]"):
         _events(frames.assign(time=np.r_[np.nan, frames["time"].to_numpy()[1:]]), trials)
-    with pytest.raises(InputError, match="trials must be a pandas DataFrame"):
+    with pytest.raises(InputError, match="trials: expected a pandas DataFrame"):
         _events(frames, trials.to_dict())
 
 

@@ -54,26 +54,28 @@ def test_sessions_keep_their_blocks_together():
 
 
 def test_replicates_are_seeded_and_do_not_depend_on_jobs():
-    design = pass_design(synthetic_decisions("pass", PASS, n_sessions=2, n_trials=40, seed=2))
+    design = pass_design(
+        synthetic_decisions("pass", PASS, n_sessions=2, n_trials=40, random_state=2)
+    )
     model = parameterisation(design)
     theta = theta_from(PASS, model)
-    one = bootstrap_estimates(design, model, theta, n_boot=4, seed=7, jobs=1)
-    two = bootstrap_estimates(design, model, theta, n_boot=4, seed=7, jobs=2)
+    one = bootstrap_estimates(design, model, theta, n_boot=4, random_state=7, jobs=1)
+    two = bootstrap_estimates(design, model, theta, n_boot=4, random_state=7, jobs=2)
     pd.testing.assert_frame_equal(one, two)
     assert one["replicate"].tolist() == [0, 0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 3]
     assert one["parameter"].tolist()[:3] == ["sigma_s", "delta_s", "kappa"]
-    other = bootstrap_estimates(design, model, theta, n_boot=4, seed=8, jobs=1)
+    other = bootstrap_estimates(design, model, theta, n_boot=4, random_state=8, jobs=1)
     assert not np.allclose(one["estimate"], other["estimate"])
     assert np.isfinite(one["estimate"]).all()
 
 
 def test_degenerate_replicates_are_counted_as_failed():
-    table = synthetic_decisions("pass", PASS, n_sessions=2, n_trials=40, seed=2)
+    table = synthetic_decisions("pass", PASS, n_sessions=2, n_trials=40, random_state=2)
     # Passes only in one of the four blocks: many replicates draw no pass at all.
     table["passed"] = table["passed"] & (table["session_id"] == "s01") & (table["block"] == 1)
     design = pass_design(table)
     model = parameterisation(design)
-    reps = bootstrap_estimates(design, model, theta_from(PASS, model), n_boot=12, seed=0)
+    reps = bootstrap_estimates(design, model, theta_from(PASS, model), n_boot=12, random_state=0)
     intervals = percentile_intervals(reps)
     assert (intervals["n_failed"] > 0).all()
     assert (intervals["n_ok"] + intervals["n_failed"] == 12).all()

@@ -27,7 +27,7 @@ def _est(result, name):
 
 def test_pickup_pooled_recovers_sigma():
     # Choices drawn from the model with sigma 2.8 on 3 synthetic pairs (900 trials).
-    table = synthetic_decisions("pickup", PICKUP, n_sessions=3, seed=11)
+    table = synthetic_decisions("pickup", PICKUP, n_sessions=3, random_state=11)
     result = fit_pickup(table, cv_folds=3)
     sigma = _est(result, "sigma")
     assert sigma["estimate"] == pytest.approx(2.8, rel=0.1)
@@ -50,12 +50,12 @@ def test_pickup_pooled_recovers_sigma():
 
 def test_height_exponent_and_per_actor_deltas():
     truth = {"sigma": 2.8, "gamma": 3.0, "kappa": 6.0}
-    table = synthetic_decisions("pickup", truth, delta="exponent", n_sessions=3, seed=2)
+    table = synthetic_decisions("pickup", truth, delta="exponent", n_sessions=3, random_state=2)
     result = fit_pickup(table, delta="exponent", **FAST)
     assert _est(result, "gamma")["estimate"] == pytest.approx(3.0, abs=0.5)
     truth = {"sigma": 2.8, "delta[s01-p2]": 1.3, "kappa": 8.0}
     table = synthetic_decisions(
-        "pickup", truth, delta="per-actor", n_sessions=1, n_blocks=4, seed=4
+        "pickup", truth, delta="per-actor", n_sessions=1, n_blocks=4, random_state=4
     )
     result = fit_pickup(table, delta="per-actor", **FAST)
     assert _est(result, "delta[s01-p2]")["estimate"] == pytest.approx(1.3, rel=0.05)
@@ -65,7 +65,7 @@ def test_height_exponent_and_per_actor_deltas():
 
 
 def test_pass_pooled_recovers_sigma_s():
-    table = synthetic_decisions("pass", PASS, n_sessions=3, seed=5)
+    table = synthetic_decisions("pass", PASS, n_sessions=3, random_state=5)
     result = fit_pass(table, **FAST)
     assert _est(result, "sigma_s")["estimate"] == pytest.approx(1.35, rel=0.02)
     assert _est(result, "delta_s")["estimate"] == pytest.approx(4.0, rel=0.3)
@@ -74,7 +74,7 @@ def test_pass_pooled_recovers_sigma_s():
 
 
 def test_groups():
-    table = synthetic_decisions("pickup", PICKUP, n_sessions=2, n_trials=60, seed=1)
+    table = synthetic_decisions("pickup", PICKUP, n_sessions=2, n_trials=60, random_state=1)
     few = {"cv_folds": 0, "n_starts": 2}
     pairs = fit_pickup(table, by="pair", **few)
     assert pairs.summary["group"].tolist() == ["s01", "s02"]
@@ -84,7 +84,7 @@ def test_groups():
     s01 = _est(pairs, "sigma").loc[lambda d: d["group"] == "s01", "estimate"].item()
     both = people.estimates.query("parameter == 'sigma' and group.str.startswith('s01')")
     assert both["estimate"].to_numpy() == pytest.approx([s01, s01], rel=1e-4)
-    passes = synthetic_decisions("pass", PASS, n_sessions=2, n_trials=60, seed=1)
+    passes = synthetic_decisions("pass", PASS, n_sessions=2, n_trials=60, random_state=1)
     holders = fit_pass(passes, by="participant", **few)
     assert holders.summary["n_decisions"].sum() == 240
     table_out = holders.table()
@@ -104,7 +104,7 @@ def test_degenerate_data_raise_a_clear_error():
 
 
 def test_degenerate_groups_are_skipped_with_a_warning():
-    passes = synthetic_decisions("pass", PASS, n_sessions=2, n_trials=60, seed=3)
+    passes = synthetic_decisions("pass", PASS, n_sessions=2, n_trials=60, random_state=3)
     passes.loc[passes["holder_id"] == "s01-p1", "passed"] = False
     with pytest.warns(FitWarning, match="group 's01-p1' skipped: .*none of its"):
         result = fit_pass(passes, by="participant", **FAST)
@@ -123,7 +123,7 @@ def _fit_warnings(fit, table):
 
 def test_bound_and_identifiability_warnings():
     # Passes exactly at v = d/R > 1.35: perfect separation drives the gain to its bound.
-    table = synthetic_decisions("pass", PASS, n_sessions=2, seed=0)
+    table = synthetic_decisions("pass", PASS, n_sessions=2, random_state=0)
     arm = table["arm_length_A"].where(table["holder_side"].eq("A"), table["arm_length_B"])
     table["passed"] = table["holder_rest_target_distance"] / arm > 1.35
     result, texts = _fit_warnings(fit_pass, table)
@@ -141,7 +141,7 @@ def test_bound_and_identifiability_warnings():
 
 
 def test_same_seed_same_result():
-    table = synthetic_decisions("pickup", PICKUP, n_sessions=2, n_trials=60, seed=8)
+    table = synthetic_decisions("pickup", PICKUP, n_sessions=2, n_trials=60, random_state=8)
     a = fit_pickup(table, random_state=5, cv_folds=2)
     b = fit_pickup(table, random_state=5, cv_folds=2)
     pd.testing.assert_frame_equal(a.estimates, b.estimates)
@@ -151,7 +151,7 @@ def test_same_seed_same_result():
 
 
 def test_bootstrap_intervals():
-    table = synthetic_decisions("pass", PASS, n_sessions=2, n_trials=80, seed=9)
+    table = synthetic_decisions("pass", PASS, n_sessions=2, n_trials=80, random_state=9)
     result = fit_pass(table, bootstrap=8, cv_folds=0, n_starts=1)
     est = result.estimates
     assert (est["ci_method"] == "bootstrap-block").all()
@@ -164,7 +164,7 @@ def test_bootstrap_intervals():
 
 def test_dataset_input():
     config = StudyConfig(protocol=Protocol(n_trials=40))
-    ds = simulate_study(n_hhi=2, n_deception=0, n_informed=0, seed=4, config=config, jobs=1)
+    ds = simulate_study(n_hhi=2, n_deception=0, n_informed=0, random_state=4, config=config, jobs=1)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", FitWarning)
         result = fit_pickup(ds, **FAST)
@@ -183,7 +183,7 @@ def test_bad_options():
         fit_pickup(table, resample="trial")
     with pytest.raises(InputError, match="ci_level"):
         fit_pickup(table, ci_level=1.5)
-    with pytest.raises(InputError, match="bootstrap: expected an integer >= 0"):
+    with pytest.raises(InputError, match="bootstrap must be an integer >= 0"):
         fit_pickup(table, bootstrap=-1)
     with pytest.raises(InputError, match="cv_folds"):
         fit_pickup(table, cv_folds=1.5)
@@ -199,7 +199,7 @@ def test_bad_options():
 
 def test_per_actor_deltas_by_participant_fix_the_participant():
     truth = {"sigma": 2.8, "kappa": 6.0}
-    table = synthetic_decisions("pickup", truth, n_sessions=1, n_trials=80, seed=6)
+    table = synthetic_decisions("pickup", truth, n_sessions=1, n_trials=80, random_state=6)
     result = fit_pickup(table, by="participant", delta="per-actor", cv_folds=0, n_starts=2)
     fixed = result.estimates[result.estimates["fixed"]]
     assert fixed["group"].tolist() == ["s01-p1", "s01-p2"]
@@ -207,7 +207,7 @@ def test_per_actor_deltas_by_participant_fix_the_participant():
 
 
 def test_table_keeps_skipped_groups():
-    passes = synthetic_decisions("pass", PASS, n_sessions=1, n_trials=60, seed=3)
+    passes = synthetic_decisions("pass", PASS, n_sessions=1, n_trials=60, random_state=3)
     passes.loc[passes["holder_id"] == "s01-p1", "passed"] = False
     result = fit_pass(passes, by="participant", **FAST)
     table = result.table()

@@ -153,12 +153,12 @@ def test_parameterisations():
 
 def test_design_checks():
     table = synthetic_decisions("pickup", PICKUP, n_sessions=1, n_trials=5)
-    with pytest.raises(InputError, match="missing column"):
+    with pytest.raises(InputError, match="lacks column"):
         pickup_design(table.drop(columns=["height_B"]))
     with pytest.raises(InputError, match="'arm_length_A' must be a positive number"):
         pickup_design(table.assign(arm_length_A=0.0))
     passes = synthetic_decisions("pass", PASS, n_sessions=1, n_trials=5)
-    with pytest.raises(InputError, match="missing column"):
+    with pytest.raises(InputError, match="lacks column"):
         pass_design(passes.drop(columns=["holder_id"]))
     with pytest.raises(InputError, match="'arm_length_B' must be a positive number"):
         pass_design(passes.assign(arm_length_B=-1.0))

@@ -30,14 +30,16 @@ def test_small_recovery_of_sigma():
     sim = ModelSimulator("pickup", size={"n_sessions": 4, "n_trials": 100})
     truths = pd.DataFrame({"sigma": [1.5, 4.0], "kappa": [6.0, 6.0]})
     fast = {"cv_folds": 0, "n_starts": 3}
-    result = parameter_recovery(sim, truths, n_replicates=6, fit_options=fast, seed=3)
+    result = parameter_recovery(sim, truths, n_replicates=6, fit_options=fast, random_state=3)
     sigma = result.summary[result.summary["parameter"] == "sigma"].set_index("true")
     assert (sigma["relative_bias"].abs() < 0.10).all()
     assert (sigma["coverage"] >= 4 / 6).all()
     assert (sigma["n"] == 6).all() and (sigma["n_failed"] == 0).all()
     assert list(result.truths.columns) == ["truth_id", "sigma", "kappa"]
     assert len(result.replicates) == 2 * 6 * 2
-    again = parameter_recovery(sim, truths.iloc[:1], n_replicates=2, fit_options=fast, seed=3)
+    again = parameter_recovery(
+        sim, truths.iloc[:1], n_replicates=2, fit_options=fast, random_state=3
+    )
     pd.testing.assert_frame_equal(
         again.replicates,
         result.replicates[result.replicates["truth_id"] == 0].head(4).reset_index(drop=True),
@@ -46,7 +48,7 @@ def test_small_recovery_of_sigma():
 
 def test_recovery_counts_unfittable_replicates():
     def no_passes(truth, seed):
-        table = synthetic_decisions("pass", truth, n_sessions=1, n_trials=20, seed=seed)
+        table = synthetic_decisions("pass", truth, n_sessions=1, n_trials=20, random_state=seed)
         return table.assign(passed=False)
 
     result = parameter_recovery(
@@ -62,18 +64,18 @@ def test_recovery_counts_unfittable_replicates():
 
 def test_simulate_choices_keeps_the_covariates():
     truth = {"sigma": 2.8, "kappa": 6.0}
-    table = synthetic_decisions("pickup", truth, n_sessions=2, n_trials=30, seed=1)
+    table = synthetic_decisions("pickup", truth, n_sessions=2, n_trials=30, random_state=1)
     table.loc[5, "pickup_side"] = None
-    drawn = simulate_choices(table, "pickup", {"sigma": 2.0, "kappa": 3.0}, seed=4)
+    drawn = simulate_choices(table, "pickup", {"sigma": 2.0, "kappa": 3.0}, random_state=4)
     key = ["session_id", "block", "trial"]
     merged = table.merge(drawn, on=key, suffixes=("", "_new"))
     assert (merged["hand_disc_distance_A"] == merged["hand_disc_distance_A_new"]).all()
     assert merged.loc[merged["pickup_side"].isna(), "pickup_side_new"].isna().all()
     assert set(drawn["pickup_side"].dropna()) == {"A", "B"}
-    same = simulate_choices(table, "pickup", {"sigma": 2.0, "kappa": 3.0}, seed=4)
+    same = simulate_choices(table, "pickup", {"sigma": 2.0, "kappa": 3.0}, random_state=4)
     pd.testing.assert_frame_equal(drawn, same)
     # Choices follow the model: with a steep slope almost every choice has the state's sign.
-    steep = simulate_choices(table, "pickup", {"sigma": 2.8, "kappa": 200.0}, seed=0)
+    steep = simulate_choices(table, "pickup", {"sigma": 2.8, "kappa": 200.0}, random_state=0)
     design = pickup_design(steep)
     model = parameterisation(design, "height")
     agree = (predict_pickups(steep)["predicted"] == steep["pickup_side"]).mean()
@@ -156,7 +158,9 @@ def test_plot_recovery_returns_its_data():
     )
     result = RecoveryResult(reps, pd.DataFrame(), pd.DataFrame())
     fig, ax = plt.subplots()
-    data = plot_recovery(result, "s", ax=ax)
+    drawn = plot_recovery(result, "s", ax=ax)
+    assert drawn.ax is ax
+    data = drawn.data
     assert data["estimate"].tolist() == [1.1, 0.9, 2.2, 1.7]
     assert data["jitter"].tolist() == pytest.approx([-0.075, 0.075, -0.075, 0.075])
     assert len(ax.lines) >= 1 and ax.get_xlabel() == "true s"

@@ -27,7 +27,9 @@ def test_pickup_sigma_recovered_from_a_simulated_study(sigma):
         protocol=Protocol(n_blocks=2, n_trials=150, decision_mode="per-trial"),
         papa=papa_actor(decision=decision),
     )
-    study = simulate_study(n_hhi=4, n_deception=0, n_informed=0, seed=3, config=config, jobs=1)
+    study = simulate_study(
+        n_hhi=4, n_deception=0, n_informed=0, random_state=3, config=config, jobs=1
+    )
     fit = fit_pickup(study, cv_folds=0, params=DecisionParams(pickup_height_exponent=HUMAN_GAMMA))
     est = fit.estimates.set_index("parameter").loc["sigma"]
     assert est["estimate"] == pytest.approx(sigma, rel=0.10)  # issue 6: within 10 %

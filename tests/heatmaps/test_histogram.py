@@ -110,7 +110,7 @@ def test_bad_arguments_raise_input_error(kwargs, message):
 
 
 def test_bad_frames_raise_input_error():
-    with pytest.raises(InputError, match=r"missing column\(s\) \['y'\]"):
+    with pytest.raises(InputError, match=r"lacks column\(s\) \['y'\]"):
         trajectory_histogram(pd.DataFrame({"point": ["hand_A"], "x": [0.1]}))
     bad = pd.DataFrame({"point": ["hand_A", "hand_A"], "x": [0.1, "left"], "y": [0.1, 0.2]})
     with pytest.raises(InputError, match=r"column 'x' must be numeric.*'left' in row 1"):

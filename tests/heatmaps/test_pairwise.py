@@ -110,7 +110,7 @@ def test_pairwise_then_means_on_pair_level_signatures():
 @pytest.mark.parametrize(
     ("change", "message"),
     [
-        (lambda i: i.drop(columns="block"), r"missing column\(s\) \['block'\]"),
+        (lambda i: i.drop(columns="block"), r"lacks column\(s\) \['block'\]"),
         (
             lambda i: i.assign(condition=[None, "HHI", "HHI"]),
             r"'condition' is missing in rows \[0\]",
@@ -151,7 +151,7 @@ def test_bad_pairs_table_raises_input_error():
     )
     with pytest.raises(InputError, match="'emd' must hold finite numbers; row 0"):
         mean_emd_per_unit(pairs)
-    with pytest.raises(InputError, match=r"missing column\(s\) \['block'\]"):
+    with pytest.raises(InputError, match=r"lacks column\(s\) \['block'\]"):
         mean_emd_per_unit(pairs.drop(columns="block"))
     with pytest.raises(InputError, match=r"'condition' is missing in rows \[0\]"):
         mean_emd_per_unit(pairs.assign(condition=None, emd=1.0))

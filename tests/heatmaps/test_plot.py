@@ -32,6 +32,11 @@ def test_draws_counts_table_targets_and_rests(ax):
         assert circle.center == geometry.target(code)
     assert out.rests["A"].center == geometry.rest_A_m and out.rests["B"].center == (0.825, 0.74)
     assert out.colorbar is not None and out.mesh.norm.vmax == hist.counts.max()
+    # the data drawn: one row per cell, counts where the mesh shows them
+    assert len(out.data) == hist.counts.size and out.data["count"].sum() == hist.counts.sum()
+    i, j = np.unravel_index(np.argmax(hist.counts), hist.counts.shape)
+    top = out.data.loc[out.data["count"].idxmax()]
+    assert (top["x_low"], top["y_low"]) == (hist.x_edges[i], hist.y_edges[j])
 
 
 def test_options_colours_log_scale_and_new_figure():
@@ -53,7 +58,7 @@ def test_options_colours_log_scale_and_new_figure():
 @pytest.mark.parametrize(
     ("kwargs", "message"),
     [
-        ({"n_colors": 0}, "n_colors: expected a positive integer"),
+        ({"n_colors": 0}, "n_colors must be an integer >= 1"),
         ({"cmap": "no-such-map"}, "unknown matplotlib colour map"),
     ],
 )
@@ -72,9 +77,12 @@ def test_draw_layout_on_plain_axes():
 
     fig, ax = plt.subplots()
     g = TaskGeometry()
-    layout = draw_layout(ax, g)
+    layout = draw_layout(g, ax=ax)
     assert sorted(layout.targets) == ["B", "G", "M", "R", "Y"]
     assert layout.rests["B"].center == g.rest_B_m
     assert layout.outline.get_width() == g.table_length_m
     assert ax.get_aspect() == 1.0
+    assert layout.ax is ax
+    rests = layout.data[layout.data["shape"] == "rest"].set_index("name")
+    assert tuple(rests.loc["B", ["x", "y"]]) == g.rest_B_m
     plt.close(fig)

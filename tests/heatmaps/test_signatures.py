@@ -136,14 +136,14 @@ def test_bad_arguments_raise_input_error(change, message):
 
 def test_bad_tables_raise_input_error():
     ds = study()
-    with pytest.raises(InputError, match=r"blocks: missing column\(s\) \['actor_B'\]"):
+    with pytest.raises(InputError, match=r"blocks lacks column\(s\) \['actor_B'\]"):
         signatures(ds.frames, ds.blocks.drop(columns="actor_B"))
     doubled = pd.concat([ds.blocks, ds.blocks.iloc[[1]]], ignore_index=True)
     with pytest.raises(InputError, match=r"blocks: duplicate \['session_id', 'block'\] in rows"):
         signatures(ds.frames, doubled)
-    with pytest.raises(InputError, match=r"frames: missing column\(s\) \['block'\]"):
+    with pytest.raises(InputError, match=r"frames lacks column\(s\) \['block'\]"):
         signatures(ds.frames.drop(columns="block"), ds.blocks)
-    with pytest.raises(InputError, match=r"sessions: missing column\(s\) \['condition'\]"):
+    with pytest.raises(InputError, match=r"sessions lacks column\(s\) \['condition'\]"):
         signatures(ds.frames, ds.blocks, sessions=ds.sessions[["session_id"]])
     twice = pd.concat([ds.participants, ds.participants.iloc[[0]]], ignore_index=True)
     with pytest.raises(InputError, match=r"participants: duplicate \['participant_id'\]"):

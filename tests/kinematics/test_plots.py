@@ -29,6 +29,8 @@ def test_draws_one_line_and_band_per_group():
     fig, ax = plt.subplots()
     group = _group()
     drawn = plot_speed_profile(group, ax=ax)
+    assert drawn.ax is ax
+    drawn = drawn.data
     assert len(ax.lines) == 2 and len(ax.collections) == 2
     assert [t.get_text() for t in ax.get_legend().get_texts()] == ["a", "b"]
     assert list(drawn.columns) == ["subtask", "rel_time", "mean_speed_m_s", "ci_low", "ci_high"]
@@ -39,16 +41,16 @@ def test_draws_one_line_and_band_per_group():
 
 
 def test_new_figure_when_no_axes():
-    drawn = plot_speed_profile(_group()[lambda g: g["subtask"] == "a"].drop(columns="subtask"))
+    drawn = plot_speed_profile(_group()[lambda g: g["subtask"] == "a"].drop(columns="subtask")).data
     assert len(drawn) == 16
     assert plt.gca().get_xlabel() == "time (% of movement)"
     plt.close("all")
 
 
 def test_bad_input():
-    with pytest.raises(InputError, match=r"lacks columns \['ci_low', 'ci_high'\]"):
+    with pytest.raises(InputError, match=r"lacks column\(s\) \['ci_low', 'ci_high'\]"):
         plot_speed_profile(_group().drop(columns=["ci_low", "ci_high"]))
     with pytest.raises(InputError, match="has no rows"):
         plot_speed_profile(_group().iloc[:0])
-    with pytest.raises(InputError, match="must be a DataFrame"):
+    with pytest.raises(InputError, match="expected a pandas DataFrame"):
         plot_speed_profile({"rel_time": [0]})

@@ -179,8 +179,13 @@ def test_unusable_segments_are_marked_not_dropped():
 @pytest.mark.parametrize(
     ("change_frames", "change_segments", "kwargs", "match"),
     [
-        (lambda f: f.drop(columns="z"), lambda s: s, {}, r"frames lacks columns \['z'\]"),
-        (lambda f: f, lambda s: s.drop(columns="t_end"), {}, r"segments lacks columns \['t_end'\]"),
+        (lambda f: f.drop(columns="z"), lambda s: s, {}, r"frames lacks column\(s\) \['z'\]"),
+        (
+            lambda f: f,
+            lambda s: s.drop(columns="t_end"),
+            {},
+            r"segments lacks column\(s\) \['t_end'\]",
+        ),
         (lambda f: f, lambda s: s.assign(side="C"), {}, "'side' must be A or B"),
         (lambda f: f, lambda s: s.assign(t_end=s["t_start"]), {}, r"t_start < t_end; rows \[0, 1"),
         (lambda f: f, lambda s: s, {"n_samples": 1}, "n_samples must be an integer >= 2"),
@@ -193,7 +198,7 @@ def test_unusable_segments_are_marked_not_dropped():
             r"\('S1', 1, 'hand_A'\) repeat at time",
         ),
         (lambda f: f.assign(time=np.nan), lambda s: s, {}, "missing time"),
-        (lambda f: f.to_numpy(), lambda s: s, {}, "frames must be a DataFrame"),
+        (lambda f: f.to_numpy(), lambda s: s, {}, "frames: expected a pandas DataFrame"),
     ],
 )
 def test_bad_input(change_frames, change_segments, kwargs, match):
@@ -259,7 +264,7 @@ def test_group_profiles_of_real_segments_skip_marked_ones(result):
 def test_group_bad_input(result):
     with pytest.raises(InputError, match=r"confidence must be in \(0, 1\)"):
         group_profiles(result, confidence=95)
-    with pytest.raises(InputError, match=r"lacks columns \['condition'\]"):
+    with pytest.raises(InputError, match=r"lacks column\(s\) \['condition'\]"):
         group_profiles(result, by=("condition",))
     with pytest.raises(InputError, match="must be the SegmentProfiles"):
         participant_profiles(result.segments)

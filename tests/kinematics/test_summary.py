@@ -117,7 +117,7 @@ def test_correlation_not_identifiable():
 
 def test_bad_input():
     seg = _segments()
-    with pytest.raises(InputError, match=r"lack columns \['peak_time_rel'\]"):
+    with pytest.raises(InputError, match=r"lacks column\(s\) \['peak_time_rel'\]"):
         peak_summary(seg.drop(columns="peak_time_rel"))
     with pytest.raises(NotIdentifiableError, match="no segment has a speed profile"):
         peak_summary(seg.assign(note="x"))
@@ -127,7 +127,7 @@ def test_bad_input():
         subtask_table(seg.assign(side="C"))
     with pytest.raises(InputError, match="expected SegmentProfiles"):
         subtask_table([1, 2])
-    with pytest.raises(InputError, match="lacks columns"):
+    with pytest.raises(InputError, match="lacks column"):
         distance_speed_correlation(pd.DataFrame({"mean_distance_m": [1.0]}))
-    with pytest.raises(InputError, match="must be a DataFrame"):
+    with pytest.raises(InputError, match="expected a pandas DataFrame"):
         distance_speed_correlation(None)

@@ -136,7 +136,7 @@ def test_bad_sweeps_and_tables():
         hysteresis_sweep([0.1], updates_per_alpha=0)
     with pytest.raises(InputError, match="x0 must be finite"):
         hysteresis_sweep([0.1], x0=float("nan"))
-    with pytest.raises(InputError, match="lacks columns"):
+    with pytest.raises(InputError, match="lacks column"):
         switch_points(pd.DataFrame({"alpha": [0.1]}))
     with pytest.raises(InputError, match="alpha must be finite"):
         fixed_points([0.0, np.inf])

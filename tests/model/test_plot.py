@@ -13,7 +13,9 @@ from papa_analysis.model.plot import plot_hysteresis, plot_potentials
 
 def test_potentials_draw_one_curve_per_alpha():
     fig, ax = plt.subplots()
-    data = plot_potentials([-0.3, 0.0, 0.3], ax=ax)
+    drawn = plot_potentials([-0.3, 0.0, 0.3], ax=ax)
+    assert drawn.ax is ax
+    data = drawn.data
     assert len(ax.lines) == 4  # three curves and the x = 0 guide
     assert sorted(data["alpha"].unique()) == [-0.3, 0.0, 0.3]
     at_zero = data[data["alpha"] == 0.0]
@@ -23,7 +25,7 @@ def test_potentials_draw_one_curve_per_alpha():
 
 
 def test_hysteresis_switches_beyond_the_critical_alpha_each_way():
-    data = plot_hysteresis(alpha_max=0.6, n_values=241)
+    data = plot_hysteresis(alpha_max=0.6, n_values=241).data
     up = data[data["curve"] == "sweep up"]
     down = data[data["curve"] == "sweep down"]
     switch_up = up.loc[up["x"] < 0, "alpha"].min()

@@ -45,7 +45,12 @@ STAGES = [
 def test_report_writes_every_output(tmp_path):
     ds = load_dataset(EXAMPLE)
     result = build_report(
-        ds, tmp_path / "r", STAGES, context=Context(seed=3), dataset_path=EXAMPLE, progress=False
+        ds,
+        tmp_path / "r",
+        STAGES,
+        context=Context(random_state=3),
+        dataset_path=EXAMPLE,
+        progress=False,
     )
     out = result.out
     page = (out / "index.html").read_text()

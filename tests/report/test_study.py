@@ -17,13 +17,21 @@ from papa_analysis.simulate import Protocol, StudyConfig, simulate_study
 def small_study(tmp_path_factory):
     config = StudyConfig(protocol=Protocol(n_blocks=2, n_trials=40))
     ds = simulate_study(
-        n_hhi=3, n_deception=2, n_informed=2, seed=5, config=config, jobs=1, name="small-study"
+        n_hhi=3,
+        n_deception=2,
+        n_informed=2,
+        random_state=5,
+        config=config,
+        jobs=1,
+        name="small-study",
     )
     return save_dataset(ds, tmp_path_factory.mktemp("data") / "small-study")
 
 
 def test_every_section_is_present(small_study, tmp_path):
-    result = report_dataset(small_study, tmp_path / "report", seed=1, jobs=1, progress=False)
+    result = report_dataset(
+        small_study, tmp_path / "report", random_state=1, jobs=1, progress=False
+    )
     md = (result.out / "report.md").read_text()
     for stage in STAGES:
         assert f"## {stage.title}" in md, stage.title
@@ -83,15 +91,15 @@ def test_default_study_cache_is_reused(tmp_path, monkeypatch):
             n_hhi=1,
             n_deception=0,
             n_informed=0,
-            seed=kwargs["seed"],
+            random_state=kwargs["random_state"],
             config=StudyConfig(protocol=Protocol(n_blocks=1, n_trials=5)),
             name="default-study",
         )
 
     monkeypatch.setattr("papa_analysis.simulate.simulate_study", fake)
-    assert ensure_default_study(tmp_path / "d", seed=3) is True
-    assert ensure_default_study(tmp_path / "d", seed=3) is False
-    assert ensure_default_study(tmp_path / "d", seed=4) is True
+    assert ensure_default_study(tmp_path / "d", random_state=3) is True
+    assert ensure_default_study(tmp_path / "d", random_state=3) is False
+    assert ensure_default_study(tmp_path / "d", random_state=4) is True
     assert len(calls) == 2
 
 

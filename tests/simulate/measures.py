@@ -142,7 +142,7 @@ if __name__ == "__main__":
     from papa_analysis.simulate import simulate_study
 
     t0 = time.perf_counter()
-    ds = simulate_study(seed=int(sys.argv[1]) if len(sys.argv) > 1 else 2019)
+    ds = simulate_study(random_state=int(sys.argv[1]) if len(sys.argv) > 1 else 2019)
     print(f"simulated in {time.perf_counter() - t0:.1f} s")
     for k, v in summary(ds).items():
         print(f"{k:28s} {v:8.3f}")

@@ -21,7 +21,7 @@ from tests.simulate.measures import (
 
 @pytest.fixture(scope="module")
 def study():
-    return simulate_study(n_hhi=6, n_deception=2, n_informed=6, seed=2, jobs=1)
+    return simulate_study(n_hhi=6, n_deception=2, n_informed=6, random_state=2, jobs=1)
 
 
 def test_subtask_movements_peak_near_the_middle_at_human_speeds(study):

@@ -26,7 +26,9 @@ def table_hashes(ds) -> dict[str, int]:
 
 @pytest.fixture(scope="module")
 def small_study():
-    return simulate_study(n_hhi=1, n_deception=0, n_informed=1, seed=11, config=SMALL, jobs=1)
+    return simulate_study(
+        n_hhi=1, n_deception=0, n_informed=1, random_state=11, config=SMALL, jobs=1
+    )
 
 
 def test_tables_satisfy_the_schema(small_study):
@@ -72,7 +74,7 @@ def test_conditions_and_participants(small_study):
 
 
 def test_sides_switch_between_blocks_and_the_hai_human_starts_on_a():
-    ds = simulate_session("inf07", "HAI-deception", seed=3, config=TWO_BLOCKS)
+    ds = simulate_session("inf07", "HAI-deception", random_state=3, config=TWO_BLOCKS)
     blocks = ds.blocks.set_index("block")
     assert blocks.loc[1, "actor_A"] == "inf07-p1" and blocks.loc[1, "actor_B"] == "inf07-papa"
     assert blocks.loc[2, "actor_A"] == "inf07-papa" and blocks.loc[2, "actor_B"] == "inf07-p1"
@@ -83,7 +85,7 @@ def test_practice_blocks_are_optional():
     cfg = StudyConfig(
         protocol=Protocol(n_blocks=1, n_trials=5, practice=True, practice_trials=(3, 5))
     )
-    ds = simulate_session("s", "HHI", seed=2, config=cfg)
+    ds = simulate_session("s", "HHI", random_state=2, config=cfg)
     assert ds.blocks["phase"].tolist() == ["practice", "practice", "experimental"]
     first = ds.trials[ds.trials["block"] == 1]
     assert (first["color"] == "G").all() and first["disc_y"].nunique() == 1
@@ -91,19 +93,27 @@ def test_practice_blocks_are_optional():
 
 
 def test_same_seed_gives_identical_tables_whatever_the_jobs():
-    kwargs = {"n_hhi": 1, "n_deception": 1, "n_informed": 0, "seed": 5, "config": TWO_BLOCKS}
+    kwargs = {
+        "n_hhi": 1,
+        "n_deception": 1,
+        "n_informed": 0,
+        "random_state": 5,
+        "config": TWO_BLOCKS,
+    }
     one = simulate_study(jobs=1, **kwargs)
     again = simulate_study(jobs=1, **kwargs)
     two = simulate_study(jobs=2, **kwargs)
     assert table_hashes(one) == table_hashes(again) == table_hashes(two)
-    other = simulate_study(jobs=1, **{**kwargs, "seed": 6})
+    other = simulate_study(jobs=1, **{**kwargs, "random_state": 6})
     assert table_hashes(other)["frames"] != table_hashes(one)["frames"]
 
 
 def test_sessions_do_not_depend_on_the_rest_of_the_study():
     # a session's stream depends only on the study seed and its position in the design
-    big = simulate_study(n_hhi=2, n_deception=0, n_informed=0, seed=9, config=SMALL, jobs=1)
-    small = simulate_study(n_hhi=1, n_deception=0, n_informed=0, seed=9, config=SMALL, jobs=1)
+    big = simulate_study(n_hhi=2, n_deception=0, n_informed=0, random_state=9, config=SMALL, jobs=1)
+    small = simulate_study(
+        n_hhi=1, n_deception=0, n_informed=0, random_state=9, config=SMALL, jobs=1
+    )
     first = big.trials[big.trials["session_id"] == "hhi01"].reset_index(drop=True)
     pd.testing.assert_frame_equal(first, small.trials)
 
@@ -113,20 +123,27 @@ def test_sessions_do_not_depend_on_the_rest_of_the_study():
     [
         ({"n_hhi": -1}, "number of HHI sessions must be an integer >= 0"),
         ({"n_hhi": 0, "n_deception": 0, "n_informed": 0}, "at least one session"),
-        ({"seed": -3}, "seed must be a non-negative integer"),
-        ({"seed": 1.5}, "seed must be a non-negative integer"),
+        ({"random_state": -3}, "random_state: expected a non-negative int"),
+        ({"random_state": 1.5}, "random_state: expected a non-negative int"),
         ({"jobs": 0}, "jobs must be >= 1"),
     ],
 )
 def test_bad_study_arguments(kwargs, match):
-    args = {"n_hhi": 1, "n_deception": 0, "n_informed": 0, "seed": 1, "config": SMALL, "jobs": 1}
+    args = {
+        "n_hhi": 1,
+        "n_deception": 0,
+        "n_informed": 0,
+        "random_state": 1,
+        "config": SMALL,
+        "jobs": 1,
+    }
     with pytest.raises(InputError, match=match):
         simulate_study(**{**args, **kwargs})
 
 
 def test_bad_session_and_config():
     with pytest.raises(InputError, match="unknown condition 'HRI'"):
-        simulate_session("s", "HRI", seed=1, config=SMALL)
+        simulate_session("s", "HRI", random_state=1, config=SMALL)
     with pytest.raises(InputError, match="sigma_s_shift has unknown conditions"):
         StudyConfig(sigma_s_shift={"HAI": -0.1})
     with pytest.raises(InputError, match="protocol must be a Protocol"):

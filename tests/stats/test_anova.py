@@ -132,7 +132,7 @@ def _df(groups, values):
 def test_bad_inputs(func):
     with pytest.raises(InputError, match="data: expected a pandas DataFrame"):
         func([1, 2], "y", "g")
-    with pytest.raises(InputError, match=r"missing column\(s\) \['y'\]"):
+    with pytest.raises(InputError, match=r"lacks column\(s\) \['y'\]"):
         func(pd.DataFrame({"g": ["a"]}), "y", "g")
     with pytest.raises(InputError, match="must be numeric"):
         func(_df(["a", "b"], ["x", "y"]), "y", "g")
@@ -158,7 +158,7 @@ def test_one_constant_group_is_fine():
 @pytest.mark.parametrize("func", [anova_from_summary, tukey_from_summary])
 def test_bad_summaries(func):
     good = {"group": ["a", "b"], "n": [3, 3], "mean": [1.0, 2.0], "sd": [1.0, 1.0]}
-    with pytest.raises(InputError, match=r"summary: missing column\(s\) \['sd'\]"):
+    with pytest.raises(InputError, match=r"summary lacks column\(s\) \['sd'\]"):
         func(pd.DataFrame(good).drop(columns="sd"))
     with pytest.raises(InputError, match=r"whole numbers >= 1; got \[2.5\]"):
         func(pd.DataFrame({**good, "n": [3, 2.5]}))

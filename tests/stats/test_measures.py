@@ -198,7 +198,7 @@ def test_pass_percentages_unknown_passed_and_no_pickups():
         (lambda t, b, s, p: (t, b.assign(actor_B="x"), s, p), "exactly two actors"),
         (lambda t, b, s, p: (t.assign(passed="maybe"), b, s, p), "'passed' must be boolean"),
         (lambda t, b, s, p: (t, b, s, p.iloc[1:]), "not in the participants table"),
-        (lambda t, b, s, p: (t, b.drop(columns="phase"), s, p), r"missing column\(s\) \['phase'\]"),
+        (lambda t, b, s, p: (t, b.drop(columns="phase"), s, p), r"lacks column\(s\) \['phase'\]"),
         (lambda t, b, s, p: ("trials", b, s, p), "trials: expected a pandas DataFrame"),
     ],
 )
@@ -312,7 +312,7 @@ def test_measures_run_on_a_simulated_study():
     from papa_analysis.simulate.study import StudyConfig, simulate_study
 
     cfg = StudyConfig(protocol=Protocol(n_blocks=2, n_trials=12, practice=True))
-    ds = simulate_study(seed=5, config=cfg, jobs=1)
+    ds = simulate_study(random_state=5, config=cfg, jobs=1)
     div = division_of_labour(ds.trials, ds.blocks, ds.sessions)
     assert len(div.values) == 30 and div.groups["condition"].astype(str).tolist() == CONDITIONS
     assert div.anova is not None and div.bayes is not None

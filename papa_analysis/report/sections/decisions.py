@@ -47,7 +47,7 @@ def build_trees(dataset: Dataset, ctx: Context, section: Section) -> None:
     )
     for decision, title in (("pickup", "Pick-up decision"), ("pass", "Pass decision")):
         result = decision_tree_analysis(
-            dataset, decision, random_state=ctx.seed or 1, jobs=ctx.jobs
+            dataset, decision, random_state=ctx.random_state, jobs=ctx.jobs
         )
         paper = PAPER_RESULTS[decision]
         section.add(
@@ -137,8 +137,8 @@ def build_model(dataset: Dataset, ctx: Context, section: Section) -> None:
         )
     )
     fits = [
-        fit_pickup(dataset, conditions=["HHI"], random_state=ctx.seed, jobs=ctx.jobs),
-        fit_pass(dataset, conditions=["HHI"], random_state=ctx.seed, jobs=ctx.jobs),
+        fit_pickup(dataset, conditions=["HHI"], random_state=ctx.random_state, jobs=ctx.jobs),
+        fit_pass(dataset, conditions=["HHI"], random_state=ctx.random_state, jobs=ctx.jobs),
     ]
     section.add(
         Text(

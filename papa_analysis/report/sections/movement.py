@@ -67,7 +67,9 @@ def build(dataset: Dataset, ctx: Context, section: Section) -> None:
             "map (cf. Figure 5 left). Right: mean pick-up-to-target speed across "
             "participants with 95 % band (cf. Figure 5 right).",
         ),
-        Table("speed_profile_pickup_to_target", drawn, "The profile drawn, per normalised time."),
+        Table(
+            "speed_profile_pickup_to_target", drawn.data, "The profile drawn, per normalised time."
+        ),
         Table(
             "peak_speed_summary",
             peaks,
@@ -141,7 +143,7 @@ def _movements_only(
             f"Left: hand positions of pair {example}. Right: mean speed profile of all "
             "complete movements with 95 % band.",
         ),
-        Table("speed_profile_movements", drawn, "The profile drawn, per normalised time."),
+        Table("speed_profile_movements", drawn.data, "The profile drawn, per normalised time."),
         Table("peak_speed_summary", peak_summary(profiles), "Peak speed and its relative time."),
     )
 

@@ -27,7 +27,7 @@ def build(dataset: Dataset, ctx: Context, section: Section) -> None:
     if not trials["passed"].fillna(False).any():
         raise NotIdentifiableError("no HHI trial has a pass")
     clusters = pass_location_clusters(
-        trials, blocks=dataset.blocks, random_state=ctx.seed, jobs=ctx.jobs, progress=False
+        trials, blocks=dataset.blocks, random_state=ctx.random_state, jobs=ctx.jobs, progress=False
     )
     fig4 = figure4_data(clusters.gaps)
     fig, axes = new_axes(3, width=4.6)
@@ -40,7 +40,7 @@ def build(dataset: Dataset, ctx: Context, section: Section) -> None:
             xticks=[1, 2, 3],
             title=f"passes from side {side}",
         )
-    draw_layout(axes[2], dataset.geometry)
+    draw_layout(dataset.geometry, ax=axes[2])
     centres = clusters.centres
     for side, marker in zip(SIDES, ("o", "s"), strict=True):
         pts = centres[centres["side"] == side]

@@ -40,7 +40,9 @@ def _tiny_study():
         protocol=Protocol(n_blocks=1, n_trials=4),
         population=HumanPopulation(pickup_height_exponent=-0.25),
     )
-    return simulate_study(n_hhi=1, n_deception=0, n_informed=0, seed=1, config=config, jobs=1)
+    return simulate_study(
+        n_hhi=1, n_deception=0, n_informed=0, random_state=1, config=config, jobs=1
+    )
 
 
 def test_humans_height_exponent_read_from_a_simulated_dataset():
