@@ -27,21 +27,27 @@ from papa_analysis.decisions.datasets import (
 from papa_analysis.decisions.elimination import eliminate_attributes
 from papa_analysis.errors import InputError
 from papa_analysis.inputs import RandomState
+from papa_analysis.paper_results import finding, value
 
-#: The paper's results (section 2.2.1): rows, cross-validated accuracy and the attributes
-#: the final tree used.
-PAPER_RESULTS: dict[str, dict[str, Any]] = {
-    "pickup": {
-        "n": 2998,
-        "accuracy": 0.86,
-        "attributes": "each actor's hand distance to the pick-up location, height and arm length",
-    },
-    "pass": {
-        "n": 2998,
-        "accuracy": 0.79,
-        "attributes": "distance of one actor's resting-hand location to the target",
-    },
-}
+
+def paper_tree(decision: str) -> dict[str, Any]:
+    """The paper's tree of ``decision`` (section 2.2.1): rows ``n``, cross-validated
+    ``accuracy`` (a proportion) and the ``attributes`` its final tree used, from
+    :mod:`papa_analysis.paper_results`.
+
+    Examples
+    --------
+    >>> paper_tree("pass")["accuracy"]
+    0.79
+    """
+    found = finding(f"{decision}_tree")
+    return {
+        "n": found["n"],
+        "accuracy": value(found["accuracy_pct"]) / 100,
+        "attributes": found["attributes"],
+        "where": found["where"],
+    }
+
 
 #: Class labels of the pass tree.
 PASS_LABELS: tuple[str, str] = ("no_pass", "pass")
@@ -196,7 +202,7 @@ def decision_tree_analysis(
         if result.cv is not None
         else pd.DataFrame(columns=["fold", "n_train", "n_test", "n_correct", "accuracy"])
     )
-    paper = PAPER_RESULTS[decision]
+    paper = paper_tree(decision)
     summary = pd.DataFrame(
         {
             "quantity": ["n", "accuracy", "attributes"],
@@ -256,7 +262,7 @@ def format_analysis(result: DecisionTreeAnalysis) -> str:
     >>> format_analysis(r).splitlines()[0]
     'pickup decision: 12 rows (paper 2998)'
     """
-    paper = PAPER_RESULTS[result.decision]
+    paper = paper_tree(result.decision)
     acc = "n/a" if math.isnan(result.accuracy) else f"{100 * result.accuracy:.1f} %"
     lines = [
         f"{result.decision} decision: {result.n} rows (paper {paper['n']})",

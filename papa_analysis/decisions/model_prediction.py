@@ -40,10 +40,25 @@ from papa_analysis.errors import InputError
 from papa_analysis.inputs import is_finite_number, is_integer, require_columns
 from papa_analysis.model.equations import decision_rate, pass_drive, pickup_drive
 from papa_analysis.model.params import DecisionParams
+from papa_analysis.paper_results import finding, proportion
 
 #: The paper's validation of equation (6) on the HHI pairs (section 3.1): mean, SD, min and
 #: max of the per-pair proportion of pick-up decisions predicted correctly.
-PAPER_PICKUP_ACCURACY: dict[str, float] = {"mean": 0.78, "sd": 0.122, "min": 0.59, "max": 0.967}
+
+
+def paper_pickup_accuracy() -> dict[str, float]:
+    """The paper's per-pair accuracy of equation (6) (section 3.1), as proportions, and the
+    number of pairs, from :mod:`papa_analysis.paper_results`.
+
+    Examples
+    --------
+    >>> paper_pickup_accuracy()["max"]
+    0.967
+    """
+    found = finding("model_pickup_accuracy")
+    shares = {k: proportion(found[f"{k}_pct"]) for k in ("mean", "sd", "min", "max")}
+    return {**shares, "n_pairs": float(found["n_pairs"])}
+
 
 _PICKUP_NEEDS = (
     "session_id",
@@ -540,7 +555,7 @@ def accuracy_summary(pairs: pd.DataFrame, *, paper: dict[str, float] | None = No
     pairs : pandas.DataFrame
         From :func:`pair_accuracy`.
     paper : dict, optional
-        The paper's figures by statistic (default :data:`PAPER_PICKUP_ACCURACY`); pass an
+        The paper's figures by statistic (default :func:`paper_pickup_accuracy`); pass an
         empty dict when there is none (the pass decision).
 
     Returns
@@ -561,7 +576,7 @@ def accuracy_summary(pairs: pd.DataFrame, *, paper: dict[str, float] | None = No
     [0.8, 0.78]
     """
     require_columns(pairs, "pairs", ("accuracy",))
-    paper = PAPER_PICKUP_ACCURACY if paper is None else paper
+    paper = paper_pickup_accuracy() if paper is None else paper
     acc = pairs["accuracy"].dropna().to_numpy(dtype=float)
     ours = {
         "mean": float(acc.mean()) if acc.size else math.nan,
@@ -570,12 +585,11 @@ def accuracy_summary(pairs: pd.DataFrame, *, paper: dict[str, float] | None = No
         "max": float(acc.max()) if acc.size else math.nan,
         "n_pairs": float(acc.size),
     }
-    paper_n = {"n_pairs": 10.0} if paper is PAPER_PICKUP_ACCURACY else {}
     return pd.DataFrame(
         {
             "statistic": list(ours),
             "ours": list(ours.values()),
-            "paper": [paper.get(k, paper_n.get(k, math.nan)) for k in ours],
+            "paper": [paper.get(k, math.nan) for k in ours],
         }
     )
 

@@ -1,6 +1,7 @@
 """Recompute the paper's reported statistics from its own printed numbers.
 
-The reported results live in ``papa_analysis/data/published_results.json`` (each test with
+The reported results live in ``papa_analysis/data/published_results.json``, read by
+:mod:`papa_analysis.paper_results` (each test with
 where it is reported, its groups' M / SD / SE / N, F with df, p, Tukey p-values and Bayes
 factors, all as printed). :func:`check_published` recomputes every figure that can be
 recomputed from the others, the way statcheck checks a p-value against its test
@@ -25,10 +26,8 @@ flagged as a likely swap.
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass
-from importlib import resources
 from typing import Any
 
 import numpy as np
@@ -36,13 +35,11 @@ import pandas as pd
 from scipy import stats
 
 from papa_analysis.errors import InputError
+from papa_analysis.paper_results import load_published
 from papa_analysis.stats.anova import anova_from_summary, tukey_from_summary
 from papa_analysis.stats.bayes import bayes_anova_from_summary
 from papa_analysis.stats.intervals import ss_between_range, ss_within_range
 from papa_analysis.stats.rounding import Printed, agrees, parse_printed
-
-#: File name of the reported results inside the package's data directory.
-DATA_FILE = "published_results.json"
 
 #: Columns of :func:`check_published`'s table.
 CHECK_COLUMNS: tuple[str, ...] = (
@@ -57,26 +54,6 @@ CHECK_COLUMNS: tuple[str, ...] = (
     "agrees",
     "note",
 )
-
-
-def load_published() -> dict[str, Any]:
-    """The paper's reported results, as stored in the package.
-
-    Returns
-    -------
-    dict
-        The parsed ``published_results.json``: ``source`` (the article), ``conventions``,
-        ``tests`` (a list; each with ``id``, ``title``, ``where``, ``unit``, and as
-        reported ``groups``, ``subgroups``, ``anova``, ``tukey``, ``bayes``, ``questions``
-        and ``notes``).
-
-    Examples
-    --------
-    >>> [t["id"] for t in load_published()["tests"]][:2]
-    ['division_of_labour', 'pass_percentages']
-    """
-    text = resources.files("papa_analysis").joinpath("data", DATA_FILE).read_text("utf-8")
-    return json.loads(text)
 
 
 def _fmt(x: float) -> str:

@@ -10,9 +10,9 @@ import pandas as pd
 import pytest
 
 from papa_analysis.decisions.analysis import (
-    PAPER_RESULTS,
     decision_tree_analysis,
     format_analysis,
+    paper_tree,
 )
 from papa_analysis.decisions.datasets import candidate_attributes, pass_decisions, pickup_decisions
 from papa_analysis.errors import InputError
@@ -136,4 +136,6 @@ def test_bad_inputs():
         decision_tree_analysis(passes.drop(columns=["passed"]), "pass")
     with pytest.raises(InputError, match="no pickup decision has a label"):
         decision_tree_analysis(table.assign(pickup_side=None))
-    assert set(PAPER_RESULTS) == {"pickup", "pass"}
+    # paper, section 2.2.1: N = 2998 decisions each; 86 % (pick-up) and 79 % (pass) in CV
+    assert [paper_tree(d)["accuracy"] for d in ("pickup", "pass")] == [0.86, 0.79]
+    assert {paper_tree(d)["n"] for d in ("pickup", "pass")} == {2998}

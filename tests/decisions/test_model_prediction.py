@@ -9,12 +9,12 @@ import pandas as pd
 import pytest
 
 from papa_analysis.decisions.model_prediction import (
-    PAPER_PICKUP_ACCURACY,
     accuracy_summary,
     carried_states,
     integrate_sequences,
     model_prediction,
     pair_accuracy,
+    paper_pickup_accuracy,
     pickup_drives,
     predict_passes,
     predict_pickups,
@@ -221,7 +221,13 @@ def test_pair_accuracy_and_summary():
     assert summary.loc["min", "ours"] == 0.0 and summary.loc["max", "ours"] == 1.0
     # Paper, section 3.1: 78 % (SD 12.2 %, min 59 %, max 96.7 %) over the 10 HHI pairs.
     assert summary["paper"].tolist() == [0.78, 0.122, 0.59, 0.967, 10.0]
-    assert PAPER_PICKUP_ACCURACY == {"mean": 0.78, "sd": 0.122, "min": 0.59, "max": 0.967}
+    assert paper_pickup_accuracy() == {
+        "mean": 0.78,
+        "sd": 0.122,
+        "min": 0.59,
+        "max": 0.967,
+        "n_pairs": 10.0,
+    }
     empty = accuracy_summary(pairs, paper={})
     assert empty["paper"].isna().all()
     with pytest.raises(InputError, match="accuracy"):
@@ -244,6 +250,6 @@ def test_model_prediction_on_a_dataset():
         model_prediction(ds, "drop")
     with pytest.raises(InputError, match="lacks column"):
         model_prediction(pd.DataFrame({"session_id": ["s"]}))
-    with pytest.raises(InputError, match="expected a DataFrame"):
+    with pytest.raises(InputError, match="expected a pandas DataFrame"):
         predict_pickups([1, 2, 3])
     assert math.isfinite(table["alpha"].iloc[0])

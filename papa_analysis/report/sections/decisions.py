@@ -6,11 +6,12 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 
 from papa_analysis.decisions import decision_tree_analysis, model_prediction, plot_tree
-from papa_analysis.decisions.analysis import PAPER_RESULTS
+from papa_analysis.decisions.analysis import paper_tree
 from papa_analysis.errors import NotIdentifiableError
 from papa_analysis.fit import fit_pass, fit_pickup
 from papa_analysis.io.dataset import Dataset
 from papa_analysis.model import DecisionParams
+from papa_analysis.paper_results import finding
 from papa_analysis.report.document import Code, Comparison, Figure, Section, Table, Text
 from papa_analysis.report.runner import Context, Stage
 from papa_analysis.report.sections._common import sessions_of, verdict
@@ -49,7 +50,7 @@ def build_trees(dataset: Dataset, ctx: Context, section: Section) -> None:
         result = decision_tree_analysis(
             dataset, decision, random_state=ctx.random_state, jobs=ctx.jobs
         )
-        paper = PAPER_RESULTS[decision]
+        paper = paper_tree(decision)
         section.add(
             Text(
                 f"*{title}*: {result.n} decisions, CV accuracy "
@@ -72,7 +73,7 @@ def build_trees(dataset: Dataset, ctx: Context, section: Section) -> None:
         section.comparisons.append(
             Comparison(
                 f"{decision} tree: attributes kept and CV accuracy",
-                "Section 2.2.1",
+                paper["where"],
                 f"{paper['attributes']}; {100 * paper['accuracy']:.0f} %",
                 f"{', '.join(sorted(used)) or '(none)'}; {100 * result.accuracy:.1f} %",
                 verdict(kept),
@@ -126,11 +127,13 @@ def build_model(dataset: Dataset, ctx: Context, section: Section) -> None:
                 "The same prediction with the simulated humans' height exponent.",
             ),
         )
+    printed = finding("model_pickup_accuracy")
     section.comparisons.append(
         Comparison(
             "pick-up decisions predicted by the model per pair (sigma = 2.8)",
-            "Section 3.1",
-            "78 % (SD 12.2 %, 59-96.7 %)",
+            printed["where"],
+            f"{printed['mean_pct']} % (SD {printed['sd_pct']} %, "
+            f"{printed['min_pct']}-{printed['max_pct']} %)",
             f"{100 * mean:.1f} %",
             verdict(mean > 0.5),
             "same when the model predicts better than chance",

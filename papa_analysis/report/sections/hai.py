@@ -15,6 +15,13 @@ from papa_analysis.heatmaps import (
     trajectory_histogram,
 )
 from papa_analysis.io.dataset import Dataset
+from papa_analysis.paper_results import (
+    printed_anova,
+    printed_bf10,
+    printed_group,
+    printed_tukey,
+    published_test,
+)
 from papa_analysis.report.document import Comparison, Figure, Section, Table, Text
 from papa_analysis.report.runner import Context, Stage
 from papa_analysis.report.sections._common import ALPHA, fmt_p, new_axes, sessions_of, verdict
@@ -22,6 +29,12 @@ from papa_analysis.stats import division_of_labour, emd_comparisons, pass_percen
 from papa_analysis.stats.measures import GroupComparison
 
 CONDITIONS = ("HHI", "HAI-deception", "HAI-informed")
+
+
+def _mean(group: str) -> str:
+    """The printed mean pass percentage of a group or subgroup of the paper's Figure 7."""
+    test = published_test("pass_percentages")
+    return next(g["mean"] for g in test["groups"] + test["subgroups"] if g["name"] == group)
 
 
 def _require_hai(dataset: Dataset) -> None:
@@ -75,7 +88,7 @@ def build_division(dataset: Dataset, ctx: Context, section: Section) -> None:
         Comparison(
             "division of labour, HHI pairs (%)",
             "Section 4.2.1",
-            "M = 10.9, SD = 12.7, N = 10",
+            printed_group("division_of_labour", "HHI"),
             f"M = {hhi['mean']:.1f}, SD = {hhi['sd']:.1f}, N = {int(hhi['n'])}",
             verdict(hhi["mean"] < 20),
             "pairs share the pick-ups (mean difference < 20 %)",
@@ -83,7 +96,7 @@ def build_division(dataset: Dataset, ctx: Context, section: Section) -> None:
         Comparison(
             "division of labour across conditions",
             "Table 1",
-            "BF10 = 0.281 (F(2, 27) = 0.43)",
+            f"BF10 = {printed_bf10('division_of_labour')} ({printed_anova('division_of_labour')})",
             f"BF10 = {bf:.3f} (F({int(result.anova['df_between'].iloc[0])}, "
             f"{int(result.anova['df_within'].iloc[0])}) = {f:.2f}, {fmt_p(p)})",
             verdict(p >= ALPHA and bf < 1),
@@ -128,7 +141,8 @@ def build_passes(dataset: Dataset, ctx: Context, section: Section) -> None:
         Comparison(
             "pass percentage per actor: HAI-informed vs HHI (the paper's test)",
             "Section 4.2.1, Figure 7",
-            "F(2, 57) = 3.157, p = .05; Tukey informed vs HHI p < .05",
+            f"{printed_anova('pass_percentages')}; Tukey informed vs HHI p "
+            f"{printed_tukey('pass_percentages', 'HAI-informed', 'HHI')}",
             f"F = {f:.2f}, {fmt_p(p)}; informed − HHI {diff_inf:+.1f} points, Tukey {fmt_p(p_inf)}",
             verdict(diff_inf > 0 and p_inf < ALPHA),
             "same when informed > HHI at alpha = .05; HAI groups hold humans and agents",
@@ -143,7 +157,7 @@ def build_passes(dataset: Dataset, ctx: Context, section: Section) -> None:
             Comparison(
                 "informed participants pass more than HHI participants (humans only)",
                 "Sections 4.2.1 and 5.1.2",
-                "33.0 % vs 24.4 % (significantly more)",
+                f"{_mean('HAI-informed humans')} % vs {_mean('HHI')} % (significantly more)",
                 f"{informed.mean():.1f} % vs {hhi_humans.mean():.1f} %, one-sided Welch "
                 f"t({welch.df:.1f}) = {welch.statistic:.2f}, {fmt_p(welch.pvalue)}",
                 verdict(welch.pvalue < ALPHA),
@@ -155,7 +169,7 @@ def build_passes(dataset: Dataset, ctx: Context, section: Section) -> None:
         Comparison(
             "HHI pass rate per actor (%)",
             "Section 4.2.1",
-            "M = 24.4, SD = 18.0, N = 20",
+            printed_group("pass_percentages", "HHI"),
             f"M = {hhi['mean']:.1f}, SD = {hhi['sd']:.1f}, N = {int(hhi['n'])}",
             verdict(15 <= hhi["mean"] <= 35),
             "within the 15-35 % band",
@@ -231,17 +245,10 @@ def _emd_verdicts(section: Section, level: str, result: GroupComparison) -> None
     f, p = float(result.anova["F"].iloc[0]), float(result.anova["p"].iloc[0])
     df = f"F({int(result.anova['df_between'].iloc[0])}, {int(result.anova['df_within'].iloc[0])})"
     if level == "pair":
-        others, base, printed = (
-            ("HAI-deception", "HAI-informed"),
-            "HHI",
-            "F(2, 27) = 11.512, p < .001",
-        )
+        others, base = ("HAI-deception", "HAI-informed"), "HHI"
     else:
-        others, base, printed = (
-            ("agent in HAI", "human in HAI"),
-            "human in HHI",
-            "F(2, 57) = 15.908, p < .001",
-        )
+        others, base = ("agent in HAI", "human in HAI"), "human in HHI"
+    printed = printed_anova(f"emd_{'pairs' if level == 'pair' else 'individuals'}")
     contrasts = [_tukey_p(result, base, o) for o in others]
     more_variable = all(d < 0 and q < ALPHA for q, d in contrasts)
     section.comparisons.append(

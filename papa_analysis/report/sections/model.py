@@ -5,6 +5,7 @@ from __future__ import annotations
 from papa_analysis.io.dataset import Dataset
 from papa_analysis.model.decision import CRITICAL_ALPHA
 from papa_analysis.model.plot import plot_hysteresis, plot_potentials
+from papa_analysis.paper_results import finding
 from papa_analysis.report.document import Comparison, Figure, Section, Text
 from papa_analysis.report.runner import Context, Stage
 from papa_analysis.report.sections._common import new_axes
@@ -28,11 +29,12 @@ def build(dataset: Dataset, ctx: Context, section: Section) -> None:
             "points and a sweep of α up (red) and down (blue) from the current state.",
         ),
     )
+    paper = finding("critical_alpha")
     section.comparisons.append(
         Comparison(
             "critical drive α_c of the decision system",
-            "Section 1.2.2",
-            "about ±0.35",
+            paper["where"],
+            f"{paper['relation']} ±{paper['value']}",
             f"±{CRITICAL_ALPHA:.3f}",
             "same",
             "exact saddle-node value of x' = -α + x - x³; the paper's figure is approximate",

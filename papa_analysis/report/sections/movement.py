@@ -17,6 +17,7 @@ from papa_analysis.kinematics import (
     segment_profiles,
     subtask_table,
 )
+from papa_analysis.paper_results import finding
 from papa_analysis.report.document import Comparison, Figure, Missing, Section, Table, Text
 from papa_analysis.report.runner import Context, Stage
 from papa_analysis.report.sections._common import (
@@ -86,27 +87,29 @@ def build(dataset: Dataset, ctx: Context, section: Section) -> None:
     stat = peaks.set_index("statistic")["value"]
     r, p = float(corr["r"].iloc[0]), float(corr["p"].iloc[0])
     peak_time = float(stat["peak_time_mean"])
+    speed, timing = finding("peak_speed"), finding("peak_time")
+    correlation = finding("distance_speed_correlation")
     section.comparisons += [
         Comparison(
             "mean peak speed of subtask movements (m/s)",
-            "Section 2.2.2",
-            "1.231",
+            speed["where"],
+            speed["mean_m_s"],
             f"{stat['peak_speed_mean']:.3f}",
             verdict(1.0 <= stat["peak_speed_mean"] <= 1.45),
             "same when within the calibration band 1.0-1.45 m/s",
         ),
         Comparison(
             "relative time of peak speed (mean)",
-            "Section 2.2.2",
-            "57 % (SD 15 %)",
+            timing["where"],
+            f"{timing['mean_pct']} % (SD {timing['sd_pct']} %)",
             f"{100 * peak_time:.0f} % (SD {100 * stat['peak_time_sd']:.0f} %)",
             verdict(0.4 <= peak_time <= 0.7),
             "bell-shaped profiles peaking mid-movement (40-70 %)",
         ),
         Comparison(
             "distance vs peak speed across subtask types",
-            "Section 2.2.2",
-            "r(14) = 0.89, p < .001",
+            correlation["where"],
+            f"r({correlation['df']}) = {correlation['r']}, p {correlation['p']}",
             f"r({int(corr['n_types'].iloc[0])}) = {r:.2f}, {fmt_p(p)}",
             verdict(r > 0 and p < ALPHA),
             "same sign and significance at .05",

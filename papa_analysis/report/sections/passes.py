@@ -10,12 +10,16 @@ from papa_analysis.errors import NotIdentifiableError
 from papa_analysis.geometry import SIDES
 from papa_analysis.heatmaps.plot import draw_layout
 from papa_analysis.io.dataset import Dataset
+from papa_analysis.paper_results import finding, value
 from papa_analysis.report.document import Comparison, Figure, Section, Table, Text
 from papa_analysis.report.runner import Context, Stage
 from papa_analysis.report.sections._common import new_axes, sessions_of, verdict
 
-#: The paper's mean pass locations (section 2.2.1); its x origin is not stated.
-PAPER_CENTRES = {"A": (0.24, 0.62), "B": (0.33, 0.18)}
+
+def _paper_sides() -> dict[str, dict[str, object]]:
+    """The paper's clusters and mean pass locations per passing side (section 2.2.1; the
+    centres' x origin is not stated)."""
+    return {s["side"]: s for s in finding("pass_clusters")["sides"]}
 
 
 def build(dataset: Dataset, ctx: Context, section: Section) -> None:
@@ -64,8 +68,12 @@ def build(dataset: Dataset, ctx: Context, section: Section) -> None:
         .reset_index()
     )
     locations = mean_pass_location(trials, dataset.geometry, blocks=dataset.blocks)
+    sides = _paper_sides()
     paper = pd.DataFrame(
-        [{"side": s, "paper_x": x, "paper_y": y} for s, (x, y) in PAPER_CENTRES.items()]
+        [
+            {"side": s, "paper_x": value(p["centre_x_m"]), "paper_y": value(p["centre_y_m"])}
+            for s, p in sides.items()
+        ]
     )
     section.add(
         Text(
@@ -94,8 +102,9 @@ def build(dataset: Dataset, ctx: Context, section: Section) -> None:
     section.comparisons += [
         Comparison(
             "pair-sides whose pass locations form one cluster (largest gap at k = 1)",
-            "Section 2.2.1",
-            "side A 8/8, side B 7/9 pairs",
+            finding("pass_clusters")["where"],
+            ", ".join(f"side {s} {p['one_cluster']}/{p['pairs']}" for s, p in sides.items())
+            + " pairs",
             ", ".join(f"side {r.side} {r.k1}/{r.pairs}" for r in per_side.itertuples()),
             verdict(share_k1 > 0.5),
             "same when most pair-sides choose k = 1",
@@ -103,8 +112,8 @@ def build(dataset: Dataset, ctx: Context, section: Section) -> None:
         *[
             Comparison(
                 f"mean pass location from side {r.side} (m)",
-                "Section 2.2.1",
-                f"({PAPER_CENTRES[r.side][0]}, {PAPER_CENTRES[r.side][1]})",
+                finding("pass_clusters")["where"],
+                f"({sides[r.side]['centre_x_m']}, {sides[r.side]['centre_y_m']})",
                 f"({r.x:.2f}, {r.y:.2f}), "
                 f"{r.distance_to_receiver_rest:.2f} m from the receiver's rest",
                 verdict(r.distance_to_receiver_rest < 0.25),
