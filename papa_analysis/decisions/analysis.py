@@ -27,6 +27,7 @@ from papa_analysis.decisions.datasets import (
 from papa_analysis.decisions.elimination import eliminate_attributes
 from papa_analysis.errors import InputError
 from papa_analysis.inputs import RandomState
+from papa_analysis.model.sequences import PICKUP, decision_kind
 from papa_analysis.paper_results import finding, value
 
 
@@ -226,16 +227,15 @@ def decision_tree_analysis(
 
 def _rows(table: pd.DataFrame, decision: str, chosen: list[str]) -> tuple[pd.DataFrame, np.ndarray]:
     """The labelled rows: attributes and class labels."""
-    if decision == "pickup":
-        if "pickup_side" not in table.columns:
-            raise InputError("data: the pickup table lacks its label column 'pickup_side'")
-        keep = table["pickup_side"].notna().to_numpy()
-        y = table.loc[keep, "pickup_side"].astype(str).to_numpy()
+    kind = decision_kind(decision)
+    if kind.label not in table.columns:
+        raise InputError(f"data: the {decision} table lacks its label column {kind.label!r}")
+    keep = table[kind.label].notna().to_numpy()
+    labels = table.loc[keep, kind.label]
+    if kind is PICKUP:
+        y = labels.astype(str).to_numpy()
     else:
-        if "passed" not in table.columns:
-            raise InputError("data: the pass table lacks its label column 'passed'")
-        keep = table["passed"].notna().to_numpy()
-        y = np.where(table.loc[keep, "passed"].astype(bool), PASS_LABELS[1], PASS_LABELS[0])
+        y = np.where(labels.astype(bool), PASS_LABELS[1], PASS_LABELS[0])
     if not keep.any():
         raise InputError(f"data: no {decision} decision has a label")
     return table.loc[keep, chosen].reset_index(drop=True), y

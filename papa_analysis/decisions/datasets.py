@@ -30,6 +30,7 @@ from papa_analysis.errors import InputError
 from papa_analysis.events import with_derived_events
 from papa_analysis.geometry import SIDES, TARGET_COLORS
 from papa_analysis.inputs import is_finite_number, require_columns
+from papa_analysis.model.sequences import PICKUP, decision_kind
 
 Decision = Literal["pickup", "pass"]
 
@@ -143,11 +144,8 @@ def candidate_attributes(decision: Decision) -> list[str]:
 
 
 def _attributes(decision: str) -> dict[str, str]:
-    if decision == "pickup":
-        return PICKUP_ATTRIBUTES
-    if decision == "pass":
-        return PASS_ATTRIBUTES
-    raise InputError(f"decision: expected 'pickup' or 'pass', got {decision!r}")
+    kind = decision_kind(decision)
+    return PICKUP_ATTRIBUTES if kind is PICKUP else PASS_ATTRIBUTES
 
 
 def pickup_decisions(

@@ -15,8 +15,9 @@ Pass: the holder's drive is equation (4), ``alpha_s = (sigma_s - d_gs / R_s) del
 carries its own pass state from one of its pick-ups to the next within a block, and a
 positive state predicts a pass.
 
-The sequential integration (:func:`integrate_sequences`) is one numba-compiled loop shared
-with :mod:`papa_analysis.fit`, which also needs the derivatives of each state.
+The sequential integration (:func:`papa_analysis.model.sequences.integrate_sequences`) is one
+numba-compiled loop shared with :mod:`papa_analysis.fit`, which also needs the derivatives
+of each state.
 
 References
 ----------
@@ -33,17 +34,14 @@ from typing import Any, Literal
 
 import numpy as np
 import pandas as pd
-from numba import njit
 
 from papa_analysis.decisions.datasets import pass_decisions, pickup_decisions
 from papa_analysis.errors import InputError
-from papa_analysis.inputs import is_finite_number, is_integer, require_columns
-from papa_analysis.model.equations import decision_rate, pass_drive, pickup_drive
+from papa_analysis.inputs import is_finite_number, require_columns
+from papa_analysis.model.equations import pass_drive, pickup_drive
 from papa_analysis.model.params import DecisionParams
+from papa_analysis.model.sequences import PASS, PICKUP, carried_states, decision_kind
 from papa_analysis.paper_results import finding, proportion
-
-#: The paper's validation of equation (6) on the HHI pairs (section 3.1): mean, SD, min and
-#: max of the per-pair proportion of pick-up decisions predicted correctly.
 
 
 def paper_pickup_accuracy() -> dict[str, float]:
@@ -83,129 +81,6 @@ _PASS_NEEDS = (
     "arm_length_B",
     "passed",
 )
-
-
-@njit(cache=True)
-def _integrate(
-    alpha: np.ndarray, start: np.ndarray, n_steps: int, step: float
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    n_cand, n = alpha.shape
-    x_out = np.empty((n_cand, n))
-    d_prev = np.empty((n_cand, n))
-    d_alpha = np.empty((n_cand, n))
-    for c in range(n_cand):
-        x = 0.0
-        for t in range(n):
-            if start[t]:
-                x = 0.0
-            a = alpha[c, t]
-            if math.isnan(a):
-                d_prev[c, t] = 1.0
-                d_alpha[c, t] = 0.0
-                x_out[c, t] = x
-                continue
-            gp = 1.0
-            ga = 0.0
-            for _ in range(n_steps):
-                slope = 1.0 + step * (1.0 - 3.0 * x * x)
-                x = x + step * decision_rate(x, a)
-                gp *= slope
-                ga = ga * slope - step
-            x_out[c, t] = x
-            d_prev[c, t] = gp
-            d_alpha[c, t] = ga
-    return x_out, d_prev, d_alpha
-
-
-def integrate_sequences(
-    alpha: np.ndarray,
-    start: np.ndarray,
-    *,
-    n_steps: int = 100,
-    step: float = 0.01,
-    gradient: bool = False,
-) -> np.ndarray | tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Integrate equation (3)/(5) trial after trial, carrying the state (hysteresis).
-
-    Element ``t`` starts from the state element ``t - 1`` ended with (from 0 where
-    ``start[t]`` is True) and runs ``n_steps`` Euler steps of ``x' = -alpha + x - x^3`` at
-    the constant drive ``alpha[t]``. A NaN drive leaves the state unchanged (a trial whose
-    drive is unknown).
-
-    Parameters
-    ----------
-    alpha : numpy.ndarray
-        Drives, shape ``(n,)`` or ``(n_candidates, n)`` (one row per parameter candidate,
-        all integrated in one compiled loop).
-    start : numpy.ndarray of bool, shape ``(n,)``
-        True where a new sequence (a block, or an actor's first pick-up in a block) begins.
-    n_steps, step : int, float
-        Euler steps per trial and step size (the paper: 100 and 0.01).
-    gradient : bool
-        Also return ``dx[t]/dx[t-1]`` and ``dx[t]/dalpha[t]`` (for the fit's gradient).
-
-    Returns
-    -------
-    numpy.ndarray or tuple of numpy.ndarray
-        The states after each trial, shaped like ``alpha``; with ``gradient`` the two
-        derivative arrays as well.
-
-    Raises
-    ------
-    InputError
-        If the shapes disagree, ``alpha`` holds infinities, or a step option is invalid.
-
-    Examples
-    --------
-    >>> x = integrate_sequences(np.array([-1.0, 0.2, 0.2]), np.array([True, False, False]))
-    >>> (x > 0).tolist()  # a weak opposite drive does not undo the decision: hysteresis
-    [True, True, True]
-    """
-    a = np.asarray(alpha, dtype=float)
-    one = a.ndim == 1
-    a2 = a[None, :] if one else a
-    s = np.asarray(start, dtype=bool)
-    if a2.ndim != 2 or s.ndim != 1 or s.shape[0] != a2.shape[1]:
-        raise InputError(
-            f"integrate_sequences: alpha of shape {a.shape} and start of shape {s.shape} do "
-            "not match; expected alpha (n,) or (n_candidates, n) and start (n,)"
-        )
-    if np.isinf(a2).any():
-        raise InputError("integrate_sequences: alpha must be finite or NaN (unknown), got inf")
-    if not (is_integer(n_steps) and n_steps >= 1):
-        raise InputError(f"integrate_sequences: n_steps must be an integer >= 1, got {n_steps!r}")
-    if not (is_finite_number(step) and step > 0):
-        raise InputError(f"integrate_sequences: step must be a finite number > 0, got {step!r}")
-    x, dp, da = _integrate(np.ascontiguousarray(a2), s, int(n_steps), float(step))
-    if one:
-        x, dp, da = x[0], dp[0], da[0]
-    return (x, dp, da) if gradient else x
-
-
-def sequence_starts(keys: pd.DataFrame) -> np.ndarray:
-    """True where a row's key differs from the previous row's (the start of a sequence).
-
-    Parameters
-    ----------
-    keys : pandas.DataFrame
-        The columns that identify a sequence (e.g. ``session_id, block``), rows in
-        sequence order.
-
-    Returns
-    -------
-    numpy.ndarray of bool
-        ``start`` for :func:`integrate_sequences`.
-
-    Examples
-    --------
-    >>> sequence_starts(pd.DataFrame({"b": [1, 1, 2]})).tolist()
-    [True, False, True]
-    """
-    if keys.empty:
-        return np.zeros(0, dtype=bool)
-    changed = (keys != keys.shift(1)).any(axis=1).to_numpy(dtype=bool, copy=True)
-    changed[0] = True
-    return changed
 
 
 def _positive(value: Any, name: str) -> float:
@@ -307,80 +182,6 @@ def holder_reach(table: pd.DataFrame) -> np.ndarray:
     return np.where(a, table["arm_length_A"].to_numpy(float), table["arm_length_B"].to_numpy(float))
 
 
-def sequence_order(table: pd.DataFrame, keys: Sequence[str]) -> tuple[np.ndarray, np.ndarray]:
-    """Row order and sequence starts for carrying a decision state through ``table``.
-
-    Parameters
-    ----------
-    table : pandas.DataFrame
-        Rows with the ``keys`` columns and ``trial``.
-    keys : sequence of str
-        Columns that identify one sequence (e.g. ``session_id, block``).
-
-    Returns
-    -------
-    order : numpy.ndarray of int
-        Row positions sorted by ``keys`` then ``trial``.
-    start : numpy.ndarray of bool
-        In that order: True at the first row of each sequence.
-
-    Examples
-    --------
-    >>> t = pd.DataFrame({"block": [2, 1, 1], "trial": [1, 2, 1]})
-    >>> order, start = sequence_order(t, ["block"])
-    >>> order.tolist(), start.tolist()
-    ([2, 1, 0], [True, False, True])
-    """
-    keys = list(keys)
-    ordered = table[[*keys, "trial"]].reset_index(drop=True)
-    ordered = ordered.astype(
-        {k: str for k in keys if not pd.api.types.is_numeric_dtype(ordered[k])}
-    )
-    ordered = ordered.sort_values([*keys, "trial"], kind="stable")
-    return ordered.index.to_numpy(), sequence_starts(ordered[keys])
-
-
-#: Columns identifying the sequence a pick-up state is carried along (one per block).
-PICKUP_SEQUENCE: tuple[str, ...] = ("session_id", "block")
-#: Columns identifying the sequence a pass state is carried along (each actor in a block).
-PASS_SEQUENCE: tuple[str, ...] = ("session_id", "block", "holder_id")
-
-
-def carried_states(
-    table: pd.DataFrame, alpha: np.ndarray, keys: Sequence[str], params: DecisionParams
-) -> np.ndarray:
-    """States after each row's integration, carried along the ``keys`` sequences.
-
-    Parameters
-    ----------
-    table : pandas.DataFrame
-        Rows with ``keys`` and ``trial``.
-    alpha : numpy.ndarray
-        Each row's drive (NaN: unknown, the state is carried unchanged).
-    keys : sequence of str
-        :data:`PICKUP_SEQUENCE` or :data:`PASS_SEQUENCE`.
-    params : DecisionParams
-        Euler steps and step size.
-
-    Returns
-    -------
-    numpy.ndarray
-        The states, in the table's row order.
-
-    Examples
-    --------
-    >>> t = pd.DataFrame({"block": [1, 1], "trial": [2, 1]})
-    >>> (carried_states(t, np.array([0.2, -1.0]), ["block"], DecisionParams()) > 0).tolist()
-    [True, True]
-    """
-    order, start = sequence_order(table, keys)
-    x = np.empty(len(table))
-    x[order] = integrate_sequences(
-        np.asarray(alpha, dtype=float)[order], start, n_steps=params.n_steps, step=params.step
-    )
-    return x
-
-
 def predict_pickups(
     table: pd.DataFrame,
     *,
@@ -432,7 +233,7 @@ def predict_pickups(
         height_ref_m=params.height_ref_m,
         height_exponent=params.pickup_height_exponent,
     )
-    x = carried_states(table, alpha, PICKUP_SEQUENCE, params)
+    x = carried_states(table, alpha, PICKUP.sequence, params)
     known = np.isfinite(alpha)
     predicted = pd.Series(np.where(x > 0, "A", "B"), dtype=object).where(known, None)
     observed = table["pickup_side"].astype(object).reset_index(drop=True)
@@ -489,7 +290,7 @@ def predict_passes(
         sigma_s,
         delta_s,
     )
-    x = carried_states(table, alpha, PASS_SEQUENCE, params)
+    x = carried_states(table, alpha, PASS.sequence, params)
     known = np.isfinite(alpha)
     predicted = pd.Series(x > 0, dtype="boolean").where(known, pd.NA)
     observed = table["passed"].astype("boolean").reset_index(drop=True)
@@ -665,8 +466,7 @@ def model_prediction(
     >>> result.pairs["session_id"].tolist()
     ['S01', 'S02']
     """
-    if decision not in ("pickup", "pass"):
-        raise InputError(f"decision: expected 'pickup' or 'pass', got {decision!r}")
+    decision = decision_kind(decision).name
     if isinstance(data, pd.DataFrame):
         table = data
     else:

@@ -27,7 +27,6 @@ from scipy.stats import norm
 from tqdm.auto import tqdm
 
 from papa_analysis.decisions.datasets import pass_decisions, pickup_decisions
-from papa_analysis.decisions.model_prediction import integrate_sequences
 from papa_analysis.errors import InputError, NotIdentifiableError
 from papa_analysis.fit._optimise import maximise, starting_points, wald
 from papa_analysis.fit.bootstrap import bootstrap_estimates, percentile_intervals
@@ -44,6 +43,7 @@ from papa_analysis.fit.likelihood import (
 )
 from papa_analysis.inputs import RandomState, check_fraction, check_integer
 from papa_analysis.model.params import DecisionParams
+from papa_analysis.model.sequences import decision_kind, integrate_sequences
 from papa_analysis.parallel import spawn_seeds
 
 By = Literal["pooled", "pair", "participant"]
@@ -356,9 +356,11 @@ def _groups(table: pd.DataFrame, decision: str, by: str) -> list[tuple[str, pd.D
     if by == "pair":
         sessions = table["session_id"].astype(str)
         return [(s, table[sessions == s]) for s in sorted(sessions.unique())]
-    if decision == "pass":
-        holders = table["holder_id"].astype(str)
-        return [(p, table[holders == p]) for p in sorted(holders.unique())]
+    actor = decision_kind(decision).actor
+    if actor is not None:  # the participant's own decisions
+        deciders = table[actor].astype(str)
+        return [(p, table[deciders == p]) for p in sorted(deciders.unique())]
+    # one state for the pair: a participant's fit takes every trial it stood in
     a, b = table["actor_A"].astype(str), table["actor_B"].astype(str)
     return [(p, table[(a == p) | (b == p)]) for p in sorted(set(a) | set(b))]
 

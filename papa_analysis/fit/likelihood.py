@@ -4,7 +4,7 @@ For each trial ``t`` of a sequence (a block for the pick-up; one actor's pick-up
 block for the pass) the model computes the drive ``alpha_t(theta)`` (equation 6 or 4),
 integrates ``x' = -alpha + x - x^3`` for 100 Euler steps of 0.01 from the state the previous
 trial left (0 at a sequence's start) exactly as
-:func:`papa_analysis.decisions.model_prediction.integrate_sequences` does for prediction,
+:func:`papa_analysis.model.sequences.integrate_sequences` does for the prediction,
 and gives the observed choice the probability
 
     P(act_t) = 1 / (1 + exp(-kappa x_t)),
@@ -34,16 +34,11 @@ import numpy as np
 import pandas as pd
 from numba import njit
 
-from papa_analysis.decisions.model_prediction import (
-    PASS_SEQUENCE,
-    PICKUP_SEQUENCE,
-    holder_reach,
-    integrate_sequences,
-    sequence_order,
-)
+from papa_analysis.decisions.model_prediction import holder_reach
 from papa_analysis.errors import InputError, NotIdentifiableError
 from papa_analysis.inputs import require_columns
 from papa_analysis.model.params import DecisionParams
+from papa_analysis.model.sequences import PASS, PICKUP, integrate_sequences, sequence_order
 
 DeltaMode = Literal["height", "exponent", "per-actor"]
 DELTA_MODES: tuple[str, ...] = ("height", "exponent", "per-actor")
@@ -229,7 +224,7 @@ def pickup_design(table: pd.DataFrame, params: DecisionParams | None = None) -> 
     """
     params = DecisionParams() if params is None else params
     require_columns(table, "table", PICKUP_COLUMNS)
-    order, start = sequence_order(table, PICKUP_SEQUENCE)
+    order, start = sequence_order(table, PICKUP.sequence)
     t = table.iloc[order].reset_index(drop=True)
     side = t["pickup_side"].astype(object)
     y = np.where(side == "A", 1.0, np.where(side == "B", 0.0, np.nan))
@@ -281,7 +276,7 @@ def pass_design(table: pd.DataFrame) -> Design:
     [1.8, 1.0]
     """
     require_columns(table, "table", PASS_COLUMNS)
-    order, start = sequence_order(table, PASS_SEQUENCE)
+    order, start = sequence_order(table, PASS.sequence)
     t = table.iloc[order].reset_index(drop=True)
     _column(t, "arm_length_A", positive=True)
     _column(t, "arm_length_B", positive=True)

@@ -21,7 +21,6 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from papa_analysis.decisions.model_prediction import integrate_sequences
 from papa_analysis.errors import InputError, NotIdentifiableError
 from papa_analysis.fit.fit import FitWarning, fit_pass, fit_pickup
 from papa_analysis.fit.likelihood import (
@@ -33,8 +32,9 @@ from papa_analysis.fit.likelihood import (
     pickup_design,
 )
 from papa_analysis.geometry import TARGET_COLORS, TaskGeometry
-from papa_analysis.inputs import RandomState, check_random_state, is_integer
+from papa_analysis.inputs import RandomState, check_integer, check_random_state
 from papa_analysis.model.params import DecisionParams
+from papa_analysis.model.sequences import PICKUP, decision_kind, integrate_sequences
 from papa_analysis.parallel import parallel_map, spawn_seeds
 from papa_analysis.plotting import Plot, axes_or_new
 
@@ -136,11 +136,9 @@ def simulate_choices(
 
 
 def _design(table: pd.DataFrame, decision: str, params: DecisionParams) -> Design:
-    if decision == "pickup":
+    if decision_kind(decision) is PICKUP:
         return pickup_design(table, params)
-    if decision == "pass":
-        return pass_design(table)
-    raise InputError(f"decision: expected 'pickup' or 'pass', got {decision!r}")
+    return pass_design(table)
 
 
 def _in_design_order(table: pd.DataFrame, design: Design) -> pd.DataFrame:
@@ -205,10 +203,8 @@ def synthetic_decisions(
     (300, ['A', 'B'])
     """
     for name, value in (("n_sessions", n_sessions), ("n_blocks", n_blocks), ("n_trials", n_trials)):
-        if not (is_integer(value) and value >= 1):
-            raise InputError(f"{name}: expected an integer >= 1, got {value!r}")
-    if decision not in ("pickup", "pass"):
-        raise InputError(f"decision: expected 'pickup' or 'pass', got {decision!r}")
+        check_integer(value, name, minimum=1)
+    decision = decision_kind(decision).name
     cov_seed, choice_seed = spawn_seeds(random_state, 2)
     rng = np.random.default_rng(cov_seed)
     geometry = TaskGeometry()
@@ -456,8 +452,7 @@ def parameter_recovery(
     ).reset_index(drop=True)
     if truth_table.empty or truth_table.shape[1] == 0:
         raise InputError("truths: expected at least one parameter set")
-    if not (is_integer(n_replicates) and n_replicates >= 1):
-        raise InputError(f"n_replicates: expected an integer >= 1, got {n_replicates!r}")
+    check_integer(n_replicates, "n_replicates", minimum=1)
     options = dict(fit_options or {})
     if options.get("by", "pooled") != "pooled":
         raise InputError(f"fit_options: recovery fits are pooled, got by={options['by']!r}")
@@ -467,8 +462,7 @@ def parameter_recovery(
             f"fit_options: {reserved} are set by parameter_recovery (one seed and one process "
             "per replicate); remove them"
         )
-    if decision not in ("pickup", "pass"):
-        raise InputError(f"decision: expected 'pickup' or 'pass', got {decision!r}")
+    decision = decision_kind(decision).name
     seeds = spawn_seeds(random_state, len(truth_table) * n_replicates)
     items = [
         (
