@@ -9,13 +9,15 @@ posture drift, not movements. ``docs/events.md`` documents the defaults.
 
 from __future__ import annotations
 
+from collections.abc import Iterator, Sequence
+
 import numpy as np
 import pandas as pd
 
 from papa_analysis.differentiate import central_difference, segment_moving_average
 from papa_analysis.errors import InputError
 from papa_analysis.events._tracks import key_tuples, trial_keys
-from papa_analysis.inputs import require_columns
+from papa_analysis.inputs import check_positive, require_columns
 
 #: Onset / offset threshold as a fraction of the movement's peak speed.
 ONSET_FRACTION = 0.05
@@ -209,57 +211,20 @@ def movement_segments(
     """
     keys = trial_keys()
     require_columns(frames, "frames", [*keys, "time", "point", "x", "y"])
-    for name, value in (
-        ("onset_fraction", onset_fraction),
-        ("min_peak_speed_m_s", min_peak_speed_m_s),
-    ):
-        if not (np.isfinite(value) and value > 0):
-            raise InputError(f"{name} must be a positive number, got {value!r}")
-    if threshold_m_s is not None and not (np.isfinite(threshold_m_s) and threshold_m_s > 0):
-        raise InputError(f"threshold_m_s must be a positive number, got {threshold_m_s!r}")
-    if not (np.isfinite(smooth_s) and smooth_s >= 0):
-        raise InputError(f"smooth_s must be a non-negative number, got {smooth_s!r}")
-    present = sorted(set(frames["point"].astype(str)))
-    if points is None:
-        points = [p for p in present if p.startswith("hand_")]
-        if not points:
-            raise InputError(
-                f"frames have no hand_* point to segment; points present: {present}; "
-                "pass points=[...]"
-            )
-    absent = [p for p in points if p not in present]
-    if absent:
-        raise InputError(f"point(s) {absent} not in frames; points present: {present}")
-    actors = {}
-    if blocks is not None:
-        require_columns(blocks, "blocks", ["session_id", "block", "actor_A", "actor_B"])
-        for row in blocks.itertuples(index=False):
-            for side in ("A", "B"):
-                actors[(str(row.session_id), int(row.block), side)] = str(
-                    getattr(row, f"actor_{side}")
-                )
-    sub = frames[frames["point"].astype(str).isin(points).to_numpy()]
-    codes = sub.groupby([*keys, "point"], sort=True, observed=True).ngroup().to_numpy()
-    time = sub["time"].to_numpy(dtype="float64")
-    order = np.lexsort((time, codes))
-    codes, time = codes[order], time[order]
-    x = sub["x"].to_numpy(dtype="float64", na_value=np.nan)[order]
-    y = sub["y"].to_numpy(dtype="float64", na_value=np.nan)[order]
-    starts = np.flatnonzero(np.r_[True, codes[1:] != codes[:-1]])
-    stops = np.r_[starts[1:], codes.size]
-    firsts = sub.iloc[order[starts]]
-    names = zip(key_tuples(firsts), firsts["point"].astype(str), strict=True)
+    check_positive(onset_fraction, "onset_fraction")
+    check_positive(min_peak_speed_m_s, "min_peak_speed_m_s")
+    if threshold_m_s is not None:
+        check_positive(threshold_m_s, "threshold_m_s")
+    check_positive(smooth_s, "smooth_s", allow_zero=True)
+    points = _chosen_points(frames, points)
+    actors = _block_actors(blocks)
     rows = []
-    for (a, b), ((session, block, trial), pt) in zip(
-        zip(starts, stops, strict=True), names, strict=True
-    ):
+    for (session, block, trial), pt, t, px, py in _tracks(frames, points, keys):
         side = pt.removeprefix("hand_") if pt in ("hand_A", "hand_B") else None
         who = actors.get((session, block, side)) if side else None
-        t, px, py = time[a:b], x[a:b], y[a:b]
         speed = planar_speed(t, px, py, smooth_s=smooth_s)
-        for number, (s, e, p, thr) in enumerate(
-            _movements(speed, onset_fraction, threshold_m_s, min_peak_speed_m_s), start=1
-        ):
+        found = _movements(speed, onset_fraction, threshold_m_s, min_peak_speed_m_s)
+        for number, (s, e, p, thr) in enumerate(found, start=1):
             duration = t[e] - t[s]
             rows.append(
                 (
@@ -286,6 +251,53 @@ def movement_segments(
                 )
             )
     return pd.DataFrame(rows, columns=list(MOVEMENT_COLUMNS))
+
+
+def _chosen_points(frames: pd.DataFrame, points: Sequence[str] | None) -> list[str]:
+    """The tracked points to segment: ``points``, or every ``hand_*`` point in ``frames``."""
+    present = sorted(set(frames["point"].astype(str)))
+    if points is None:
+        points = [p for p in present if p.startswith("hand_")]
+        if not points:
+            raise InputError(
+                f"frames have no hand_* point to segment; points present: {present}; "
+                "pass points=[...]"
+            )
+    absent = [p for p in points if p not in present]
+    if absent:
+        raise InputError(f"point(s) {absent} not in frames; points present: {present}")
+    return list(points)
+
+
+def _block_actors(blocks: pd.DataFrame | None) -> dict[tuple[str, int, str], str]:
+    """Who stood on each side of each block, keyed by (session, block, side)."""
+    if blocks is None:
+        return {}
+    require_columns(blocks, "blocks", ["session_id", "block", "actor_A", "actor_B"])
+    return {
+        (str(row.session_id), int(row.block), side): str(getattr(row, f"actor_{side}"))
+        for row in blocks.itertuples(index=False)
+        for side in ("A", "B")
+    }
+
+
+def _tracks(
+    frames: pd.DataFrame, points: list[str], keys: list[str]
+) -> Iterator[tuple[tuple, str, np.ndarray, np.ndarray, np.ndarray]]:
+    """Each (trial, point) track of ``points`` in time order: key, point, t, x, y."""
+    sub = frames[frames["point"].astype(str).isin(points).to_numpy()]
+    codes = sub.groupby([*keys, "point"], sort=True, observed=True).ngroup().to_numpy()
+    time = sub["time"].to_numpy(dtype="float64")
+    order = np.lexsort((time, codes))
+    codes, time = codes[order], time[order]
+    x = sub["x"].to_numpy(dtype="float64", na_value=np.nan)[order]
+    y = sub["y"].to_numpy(dtype="float64", na_value=np.nan)[order]
+    starts = np.flatnonzero(np.r_[True, codes[1:] != codes[:-1]])
+    stops = np.r_[starts[1:], codes.size]
+    firsts = sub.iloc[order[starts]]
+    names = zip(key_tuples(firsts), firsts["point"].astype(str), strict=True)
+    for a, b, (key, pt) in zip(starts, stops, names, strict=True):
+        yield key, pt, time[a:b], x[a:b], y[a:b]
 
 
 def _truncated(speed: np.ndarray, start: int, end: int) -> bool:

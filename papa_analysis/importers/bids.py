@@ -340,12 +340,41 @@ def _companion(motion: Path, suffix: str) -> Path:
 
 
 def _read_recording(motion: Path, points: dict[str, str] | None) -> pd.DataFrame:
+    """The frames of one BIDS motion recording: its sidecar, channels and samples."""
     sidecar_path = _companion(motion, "_motion.json")
     try:
         sidecar = json.loads(sidecar_path.read_text(encoding="utf-8"))
     except (UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise InputError(f"{sidecar_path}: not valid JSON: {exc}") from None
     channels_path = _companion(motion, "_channels.tsv")
+    channels = _read_channels(channels_path)
+    data = _read_samples(motion, channels, channels_path)
+    session, block = _session_and_block(motion, sidecar)
+    n = len(data)
+    keys = {
+        "session_id": session,
+        "block": block,
+        "trial": (
+            data["trial"].to_numpy().astype("int64")
+            if "trial" in data.columns
+            else np.ones(n, dtype="int64")
+        ),
+        "time": _sample_times(data, channels, sidecar, sidecar_path),
+    }
+    pos = channels[channels["type"].str.upper() == "POS"]
+    out = []
+    for tracked, group in pos.groupby("tracked_point", sort=False):
+        name = _point_name(tracked, points, channels_path)
+        if name is not None:
+            xyz = _positions(group, data, channels_path)
+            holder = _holder(data, f"{tracked}_holder")
+            out.append(pd.DataFrame({**keys, "point": name, **xyz, "holder": holder}))
+    if not out:
+        raise InputError(f"{channels_path}: no POS channel of a selected tracked point")
+    return pd.concat(out, ignore_index=True)
+
+
+def _read_channels(channels_path: Path) -> pd.DataFrame:
     channels = pd.read_csv(channels_path, sep="\t", dtype=str, keep_default_na=False)
     missing = [c for c in CHANNEL_COLUMNS if c not in channels.columns]
     if missing:
@@ -354,6 +383,10 @@ def _read_recording(motion: Path, points: dict[str, str] | None) -> pd.DataFrame
         raise InputError(
             f"{channels_path}: lacks the required column(s) {missing}{hints}; it has {found}"
         )
+    return channels
+
+
+def _read_samples(motion: Path, channels: pd.DataFrame, channels_path: Path) -> pd.DataFrame:
     data = pd.read_csv(
         motion,
         sep="\t",
@@ -368,71 +401,64 @@ def _read_recording(motion: Path, points: dict[str, str] | None) -> pd.DataFrame
             f"{len(channels)} channels (a motion file has no header row, one column per channel)"
         )
     data.columns = channels["name"].tolist()
+    return data
+
+
+def _session_and_block(motion: Path, sidecar: dict[str, Any]) -> tuple[str, int]:
+    """Session and block from the sidecar's PapaAnalysis entry, else the file name's
+    ``sub``/``ses``/``run`` entities."""
     entities = dict(_ENTITY.findall(motion.name))
     papa = sidecar.get("PapaAnalysis", {})
     session = papa.get("session_id") or (
         entities.get("sub", "") + (f"-{entities['ses']}" if "ses" in entities else "")
     )
-    block = int(papa.get("block") or entities.get("run", 1))
-    kinds = channels["type"].str.upper()
-    latency = channels.loc[kinds == "LATENCY", "name"].tolist()
-    n = len(data)
+    return session, int(papa.get("block") or entities.get("run", 1))
+
+
+def _sample_times(
+    data: pd.DataFrame, channels: pd.DataFrame, sidecar: dict[str, Any], sidecar_path: Path
+) -> np.ndarray:
+    """The LATENCY channel, or sample number / SamplingFrequency when there is none."""
+    latency = channels.loc[channels["type"].str.upper() == "LATENCY", "name"].tolist()
     if latency:
-        time = data[latency[0]].to_numpy()
-    else:
-        rate = sidecar.get("SamplingFrequency")
-        if not (is_finite_number(rate) and rate > 0):
-            raise InputError(
-                f"{sidecar_path}: SamplingFrequency must be a positive number when there is "
-                f"no LATENCY channel, got {rate!r}"
-            )
-        time = np.arange(n) / float(rate)
-    trial = (
-        data["trial"].to_numpy().astype("int64")
-        if "trial" in data.columns
-        else np.ones(n, dtype="int64")
-    )
-    pos = channels[kinds == "POS"]
-    out = []
-    for tracked, group in pos.groupby("tracked_point", sort=False):
-        name = _point_name(tracked, points, channels_path)
-        if name is None:
-            continue
-        xyz = {}
-        for axis in ("x", "y", "z"):
-            row = group[group["component"] == axis]
-            if row.empty:
-                xyz[axis] = np.full(n, np.nan)
-                continue
-            unit = row["units"].iloc[0]
-            if unit not in BIDS_LENGTH_UNITS:
-                raise InputError(
-                    f"{channels_path}: channel {row['name'].iloc[0]!r} has units {unit!r}; "
-                    f"expected one of {sorted(BIDS_LENGTH_UNITS)}"
-                )
-            xyz[axis] = data[row["name"].iloc[0]].to_numpy() * BIDS_LENGTH_UNITS[unit]
-        holder_name = f"{tracked}_holder"
-        holder = np.full(n, None, dtype=object)
-        if holder_name in data.columns:
-            codes = data[holder_name].to_numpy()
-            holder[codes == 1] = "A"
-            holder[codes == 2] = "B"
-        out.append(
-            pd.DataFrame(
-                {
-                    "session_id": session,
-                    "block": block,
-                    "trial": trial,
-                    "time": time,
-                    "point": name,
-                    **xyz,
-                    "holder": holder,
-                }
-            )
+        return data[latency[0]].to_numpy()
+    rate = sidecar.get("SamplingFrequency")
+    if not (is_finite_number(rate) and rate > 0):
+        raise InputError(
+            f"{sidecar_path}: SamplingFrequency must be a positive number when there is "
+            f"no LATENCY channel, got {rate!r}"
         )
-    if not out:
-        raise InputError(f"{channels_path}: no POS channel of a selected tracked point")
-    return pd.concat(out, ignore_index=True)
+    return np.arange(len(data)) / float(rate)
+
+
+def _positions(
+    group: pd.DataFrame, data: pd.DataFrame, channels_path: Path
+) -> dict[str, np.ndarray]:
+    """x, y, z of one tracked point in metres (NaN for an axis it has no channel for)."""
+    xyz = {}
+    for axis in ("x", "y", "z"):
+        row = group[group["component"] == axis]
+        if row.empty:
+            xyz[axis] = np.full(len(data), np.nan)
+            continue
+        unit = row["units"].iloc[0]
+        if unit not in BIDS_LENGTH_UNITS:
+            raise InputError(
+                f"{channels_path}: channel {row['name'].iloc[0]!r} has units {unit!r}; "
+                f"expected one of {sorted(BIDS_LENGTH_UNITS)}"
+            )
+        xyz[axis] = data[row["name"].iloc[0]].to_numpy() * BIDS_LENGTH_UNITS[unit]
+    return xyz
+
+
+def _holder(data: pd.DataFrame, column: str) -> np.ndarray:
+    """Who holds the disc per sample (codes 1 = A, 2 = B), None where unknown or absent."""
+    holder = np.full(len(data), None, dtype=object)
+    if column in data.columns:
+        codes = data[column].to_numpy()
+        holder[codes == 1] = "A"
+        holder[codes == 2] = "B"
+    return holder
 
 
 def _point_name(tracked: str, points: dict[str, str] | None, where: Path) -> str | None:

@@ -146,45 +146,12 @@ def compare_groups(
         raise InputError(f"tests: unknown test(s) {unknown}; expected some of {sorted(_TESTS)}")
     if not pd.api.types.is_numeric_dtype(values[dv]):
         raise InputError(f"values: column {dv!r} must be numeric, got dtype {values[dv].dtype}")
-    labels = values[between]
-    if levels is None:
-        levels = (
-            list(labels.cat.categories)
-            if isinstance(labels.dtype, pd.CategoricalDtype)
-            else list(pd.unique(labels.dropna()))
-        )
-    outside = sorted({str(x) for x in labels.dropna()} - {str(x) for x in levels})
-    if outside:
-        raise InputError(
-            f"values: column {between!r} has group(s) {outside} outside the expected "
-            f"{list(map(str, levels))}"
-        )
-    values = values.assign(**{between: pd.Categorical(labels, categories=list(levels))})
-    notes: list[str] = []
+    values = values.assign(**{between: _grouped(values[between], between, levels)})
     undefined = values[dv].isna().to_numpy() | values[between].isna().to_numpy()
-    if undefined.any():
-        who = (
-            values.loc[undefined, list(unit_columns)].astype(str).agg("/".join, axis=1).tolist()
-            if unit_columns
-            else values.index[undefined].tolist()
-        )
-        shown = ", ".join(map(str, who[:10])) + (" ..." if len(who) > 10 else "")
-        label = "/".join(unit_columns) if unit_columns else "row(s)"
-        notes.append(
-            f"{int(undefined.sum())} {unit}(s) excluded: {measure} undefined (NaN): {label} {shown}"
-        )
+    notes = _excluded_note(values, undefined, unit, measure, unit_columns)
     kept = values.loc[~undefined]
     groups = describe_groups(kept, dv, between)
-    empty = groups.loc[groups["n"] == 0, between].astype(str).tolist()
-    if empty:
-        notes.append(f"no {unit} in group(s) {empty}: they are left out of the tests")
-    present = groups.loc[groups["n"] > 0]
-    if present["n"].nunique() > 1:
-        sizes = ", ".join(f"{g} {n}" for g, n in zip(present[between], present["n"], strict=True))
-        notes.append(f"unequal group sizes ({unit}s per group: {sizes})")
-    singles = present.loc[present["n"] == 1, between].astype(str).tolist()
-    if singles:
-        notes.append(f"group(s) {singles} have a single {unit}: their SD is undefined")
+    notes += _group_notes(groups, between, unit)
     results: dict[str, pd.DataFrame | None] = dict.fromkeys(_TESTS)
     for name in tests:
         try:
@@ -209,6 +176,61 @@ def compare_groups(
         subgroups=subgroups,
         notes=tuple(notes),
     )
+
+
+def _grouped(labels: pd.Series, between: str, levels: Sequence[Hashable] | None) -> pd.Categorical:
+    """The group labels as a categorical over ``levels`` (default: the groups present)."""
+    if levels is None:
+        levels = (
+            list(labels.cat.categories)
+            if isinstance(labels.dtype, pd.CategoricalDtype)
+            else list(pd.unique(labels.dropna()))
+        )
+    outside = sorted({str(x) for x in labels.dropna()} - {str(x) for x in levels})
+    if outside:
+        raise InputError(
+            f"values: column {between!r} has group(s) {outside} outside the expected "
+            f"{list(map(str, levels))}"
+        )
+    return pd.Categorical(labels, categories=list(levels))
+
+
+def _excluded_note(
+    values: pd.DataFrame,
+    undefined: np.ndarray,
+    unit: str,
+    measure: str,
+    unit_columns: Sequence[str],
+) -> list[str]:
+    """The note naming the units left out because their measure or group is missing."""
+    if not undefined.any():
+        return []
+    who = (
+        values.loc[undefined, list(unit_columns)].astype(str).agg("/".join, axis=1).tolist()
+        if unit_columns
+        else values.index[undefined].tolist()
+    )
+    shown = ", ".join(map(str, who[:10])) + (" ..." if len(who) > 10 else "")
+    label = "/".join(unit_columns) if unit_columns else "row(s)"
+    return [
+        f"{int(undefined.sum())} {unit}(s) excluded: {measure} undefined (NaN): {label} {shown}"
+    ]
+
+
+def _group_notes(groups: pd.DataFrame, between: str, unit: str) -> list[str]:
+    """Notes on empty groups, unequal sizes and single-unit groups."""
+    notes = []
+    empty = groups.loc[groups["n"] == 0, between].astype(str).tolist()
+    if empty:
+        notes.append(f"no {unit} in group(s) {empty}: they are left out of the tests")
+    present = groups.loc[groups["n"] > 0]
+    if present["n"].nunique() > 1:
+        sizes = ", ".join(f"{g} {n}" for g, n in zip(present[between], present["n"], strict=True))
+        notes.append(f"unequal group sizes ({unit}s per group: {sizes})")
+    singles = present.loc[present["n"] == 1, between].astype(str).tolist()
+    if singles:
+        notes.append(f"group(s) {singles} have a single {unit}: their SD is undefined")
+    return notes
 
 
 def _conditions() -> list[str]:

@@ -93,11 +93,11 @@ def test_points_and_bad_inputs():
     assert movement_segments(f, points=["extra_stylus"])["side"].isna().all()
     with pytest.raises(InputError, match=r"point\(s\) \['hand_A'\] not in frames"):
         movement_segments(f, points=["hand_A"])
-    with pytest.raises(InputError, match="onset_fraction must be a positive number"):
+    with pytest.raises(InputError, match="onset_fraction must be a finite number > 0"):
         movement_segments(f, points=["extra_stylus"], onset_fraction=0)
-    with pytest.raises(InputError, match="threshold_m_s must be a positive number"):
+    with pytest.raises(InputError, match="threshold_m_s must be a finite number > 0"):
         movement_segments(f, points=["extra_stylus"], threshold_m_s=-1.0)
-    with pytest.raises(InputError, match="smooth_s must be a non-negative number"):
+    with pytest.raises(InputError, match="smooth_s must be a finite number >= 0"):
         movement_segments(f, points=["extra_stylus"], smooth_s=np.nan)
     with pytest.raises(InputError, match=r"frames lacks column\(s\) \['y'\]"):
         movement_segments(f.drop(columns="y"))
