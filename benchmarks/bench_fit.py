@@ -152,16 +152,17 @@ def report(title: str, result) -> None:
         )
 
 
-def simulated_pickups(truth: dict[str, float], seed: np.random.SeedSequence) -> pd.DataFrame:
+def simulated_pickups(
+    truth: dict[str, float], random_state: np.random.SeedSequence
+) -> pd.DataFrame:
     """A whole simulated study (10 HHI pairs) whose actors decide once per trial (the
     likelihood's generative model) with sigma = truth['sigma']."""
     config = StudyConfig(
         protocol=Protocol(decision_mode="per-trial"),
         papa=papa_actor(decision=DecisionParams(sigma_pickup=truth["sigma"])),
     )
-    entropy = int(seed.generate_state(1)[0])
     ds = simulate_study(
-        n_hhi=10, n_deception=0, n_informed=0, random_state=entropy, config=config, jobs=1
+        n_hhi=10, n_deception=0, n_informed=0, random_state=random_state, config=config
     )
     return pickup_decisions(ds)
 

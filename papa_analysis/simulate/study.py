@@ -161,7 +161,7 @@ def simulate_session(
         [tables],
         actors,
         config,
-        root.entropy,
+        root,
         {"sessions": [[session_id, condition]]},
         "simulated-session",
     )
@@ -243,7 +243,7 @@ def simulate_study(
     for _, a in results:
         actors.update(a)
     design = {"sessions": [list(s) for s in specs], "counts": counts}
-    return _dataset([t for t, _ in results], actors, config, root.entropy, design, name)
+    return _dataset([t for t, _ in results], actors, config, root, design, name)
 
 
 def _simulate_task(
@@ -402,15 +402,18 @@ def _dataset(
     parts: list[dict[str, pd.DataFrame]],
     actors: dict[str, Any],
     config: StudyConfig,
-    entropy: Any,
+    root: np.random.SeedSequence,
     design: dict[str, Any],
     name: str,
 ) -> Dataset:
     tables = concat_tables(parts)
+    # a spawned SeedSequence is its entropy plus its spawn key: record both to redo it
+    seed = {"seed_spawn_key": list(root.spawn_key)} if root.spawn_key else {}
     provenance = {
         "generator": "papa_analysis.simulate",
         "version": __version__,
-        "seed": _jsonable(entropy),
+        "seed": _jsonable(root.entropy),
+        **_jsonable(seed),
         "design": _jsonable(design),
         "config": config.to_dict(),
         "actors": _jsonable(actors),

@@ -37,6 +37,9 @@ def test_every_section_is_present(small_study, tmp_path):
         assert f"## {stage.title}" in md, stage.title
     assert "## Paper vs this dataset" in md and "## Warnings from the analyses" in md
     assert "SIMULATED data" in md
+    # the report's one seed: printed, recorded, and the same one every stage was given
+    assert "Every random step of the analyses uses seed 1." in md
+    assert json.loads((result.out / "provenance.json").read_text())["seed"] == 1
     for fig in (
         "fig2_potentials_hysteresis",
         "fig4_gap_values",

@@ -92,6 +92,22 @@ def test_practice_blocks_are_optional():
     assert validate_tables(ds) == []
 
 
+def test_generator_and_spawned_random_states_are_recorded_and_reproducible():
+    kwargs = {"n_hhi": 1, "n_deception": 0, "n_informed": 0, "config": SMALL}
+    from_generator = simulate_study(random_state=np.random.default_rng(3), **kwargs)
+    again = simulate_study(random_state=np.random.default_rng(3), **kwargs)
+    assert table_hashes(from_generator) == table_hashes(again)
+    # the recorded seed (the root's entropy) simulates the same study again
+    redo = simulate_study(random_state=from_generator.meta.provenance["seed"], **kwargs)
+    assert table_hashes(redo) == table_hashes(from_generator)
+    child = np.random.SeedSequence(4).spawn(2)[1]
+    spawned = simulate_study(random_state=child, **kwargs)
+    prov = spawned.meta.provenance
+    assert (prov["seed"], prov["seed_spawn_key"]) == (4, [1])
+    rebuilt = np.random.SeedSequence(prov["seed"], spawn_key=tuple(prov["seed_spawn_key"]))
+    assert table_hashes(simulate_study(random_state=rebuilt, **kwargs)) == table_hashes(spawned)
+
+
 def test_same_seed_gives_identical_tables_whatever_the_jobs():
     kwargs = {
         "n_hhi": 1,
