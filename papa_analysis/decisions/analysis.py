@@ -26,21 +26,29 @@ from papa_analysis.decisions.datasets import (
 )
 from papa_analysis.decisions.elimination import eliminate_attributes
 from papa_analysis.errors import InputError
+from papa_analysis.inputs import RandomState
+from papa_analysis.model.sequences import PICKUP, decision_kind
+from papa_analysis.paper_results import finding, value
 
-#: The paper's results (section 2.2.1): rows, cross-validated accuracy and the attributes
-#: the final tree used.
-PAPER_RESULTS: dict[str, dict[str, Any]] = {
-    "pickup": {
-        "n": 2998,
-        "accuracy": 0.86,
-        "attributes": "each actor's hand distance to the pick-up location, height and arm length",
-    },
-    "pass": {
-        "n": 2998,
-        "accuracy": 0.79,
-        "attributes": "distance of one actor's resting-hand location to the target",
-    },
-}
+
+def paper_tree(decision: str) -> dict[str, Any]:
+    """The paper's tree of ``decision`` (section 2.2.1): rows ``n``, cross-validated
+    ``accuracy`` (a proportion) and the ``attributes`` its final tree used, from
+    :mod:`papa_analysis.paper_results`.
+
+    Examples
+    --------
+    >>> paper_tree("pass")["accuracy"]
+    0.79
+    """
+    found = finding(f"{decision}_tree")
+    return {
+        "n": found["n"],
+        "accuracy": value(found["accuracy_pct"]) / 100,
+        "attributes": found["attributes"],
+        "where": found["where"],
+    }
+
 
 #: Class labels of the pass tree.
 PASS_LABELS: tuple[str, str] = ("no_pass", "pass")
@@ -96,11 +104,12 @@ def decision_tree_analysis(
     *,
     min_num_obj: int = 50,
     n_folds: int = 10,
-    random_state: int | np.random.Generator = 1,
+    random_state: RandomState = 1,
     threshold: float = 0.03,
     conditions: Sequence[str] | None = ("HHI",),
     attributes: Sequence[str] | None = None,
     jobs: int | None = 1,
+    executor: Any = None,
     progress: bool = False,
 ) -> DecisionTreeAnalysis:
     """Run the study's C4.5 analysis of one decision.
@@ -117,18 +126,17 @@ def decision_tree_analysis(
         C4.5's minimum node size (J48 ``-M``; the study: 50).
     n_folds : int
         Cross-validation folds (the study: 10).
-    random_state : int or numpy.random.Generator
-        Seed of the (Weka) fold assignment.
+    random_state : int, numpy.random.Generator, SeedSequence or None, default 1
+        Seed of the (Weka) fold assignment (Weka's default ``-s 1``).
     threshold : float
         Smallest change of CV accuracy that keeps an attribute (0.03 = 3 points).
     conditions : sequence of str, optional
         With a dataset: the conditions analysed (default HHI, the paper's data; None: all).
     attributes : sequence of str, optional
         Candidate attributes (default every candidate of the decision).
-    jobs : int, optional
-        Worker processes for the removals tried in each round.
-    progress : bool
-        Show a progress bar over each round's removals.
+    jobs, executor, progress : optional
+        As :func:`papa_analysis.parallel.parallel_map`, over the removals tried in each
+        round; ``progress`` shows a bar.
 
     Returns
     -------
@@ -178,7 +186,8 @@ def decision_tree_analysis(
         n_folds=n_folds,
         random_state=random_state,
         jobs=jobs,
-        progress=f"{decision} attributes" if progress else None,
+        executor=executor,
+        progress=progress,
     )
     described = {**PICKUP_ATTRIBUTES, **PASS_ATTRIBUTES}
     used = set() if result.tree is None else set(result.tree.used_features_)
@@ -194,7 +203,7 @@ def decision_tree_analysis(
         if result.cv is not None
         else pd.DataFrame(columns=["fold", "n_train", "n_test", "n_correct", "accuracy"])
     )
-    paper = PAPER_RESULTS[decision]
+    paper = paper_tree(decision)
     summary = pd.DataFrame(
         {
             "quantity": ["n", "accuracy", "attributes"],
@@ -218,16 +227,15 @@ def decision_tree_analysis(
 
 def _rows(table: pd.DataFrame, decision: str, chosen: list[str]) -> tuple[pd.DataFrame, np.ndarray]:
     """The labelled rows: attributes and class labels."""
-    if decision == "pickup":
-        if "pickup_side" not in table.columns:
-            raise InputError("data: the pickup table lacks its label column 'pickup_side'")
-        keep = table["pickup_side"].notna().to_numpy()
-        y = table.loc[keep, "pickup_side"].astype(str).to_numpy()
+    kind = decision_kind(decision)
+    if kind.label not in table.columns:
+        raise InputError(f"data: the {decision} table lacks its label column {kind.label!r}")
+    keep = table[kind.label].notna().to_numpy()
+    labels = table.loc[keep, kind.label]
+    if kind is PICKUP:
+        y = labels.astype(str).to_numpy()
     else:
-        if "passed" not in table.columns:
-            raise InputError("data: the pass table lacks its label column 'passed'")
-        keep = table["passed"].notna().to_numpy()
-        y = np.where(table.loc[keep, "passed"].astype(bool), PASS_LABELS[1], PASS_LABELS[0])
+        y = np.where(labels.astype(bool), PASS_LABELS[1], PASS_LABELS[0])
     if not keep.any():
         raise InputError(f"data: no {decision} decision has a label")
     return table.loc[keep, chosen].reset_index(drop=True), y
@@ -254,7 +262,7 @@ def format_analysis(result: DecisionTreeAnalysis) -> str:
     >>> format_analysis(r).splitlines()[0]
     'pickup decision: 12 rows (paper 2998)'
     """
-    paper = PAPER_RESULTS[result.decision]
+    paper = paper_tree(result.decision)
     acc = "n/a" if math.isnan(result.accuracy) else f"{100 * result.accuracy:.1f} %"
     lines = [
         f"{result.decision} decision: {result.n} rows (paper {paper['n']})",
