@@ -90,6 +90,23 @@ def check_integer(value: Any, name: str, *, minimum: int | None = None) -> int:
     return int(value)
 
 
+def check_number(value: Any, name: str) -> float:
+    """Return ``value`` as a float if it is a finite real number (not a boolean).
+
+    Examples
+    --------
+    >>> check_number(-2, "height_exponent")
+    -2.0
+    >>> check_number(float("nan"), "height_exponent")
+    Traceback (most recent call last):
+    ...
+    papa_analysis.errors.InputError: height_exponent must be a finite number, got nan
+    """
+    if not is_finite_number(value):
+        raise InputError(f"{name} must be a finite number, got {value!r}")
+    return float(value)
+
+
 def check_fraction(value: Any, name: str) -> float:
     """Return ``value`` as a float strictly between 0 and 1 (a level or a fraction).
 

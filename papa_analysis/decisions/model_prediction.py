@@ -36,8 +36,7 @@ import numpy as np
 import pandas as pd
 
 from papa_analysis.decisions.datasets import pass_decisions, pickup_decisions
-from papa_analysis.errors import InputError
-from papa_analysis.inputs import is_finite_number, require_columns
+from papa_analysis.inputs import check_number, check_positive, require_columns
 from papa_analysis.model.equations import pass_drive, pickup_drive
 from papa_analysis.model.params import DecisionParams
 from papa_analysis.model.sequences import PASS, PICKUP, carried_states, decision_kind
@@ -81,18 +80,6 @@ _PASS_NEEDS = (
     "arm_length_B",
     "passed",
 )
-
-
-def _positive(value: Any, name: str) -> float:
-    if not (is_finite_number(value) and value > 0):
-        raise InputError(f"{name}: expected a finite number > 0, got {value!r}")
-    return float(value)
-
-
-def _finite(value: Any, name: str) -> float:
-    if not is_finite_number(value):
-        raise InputError(f"{name}: expected a finite number, got {value!r}")
-    return float(value)
 
 
 def pickup_drives(
@@ -139,10 +126,10 @@ def pickup_drives(
     [-1.4]
     """
     require_columns(table, "table", _PICKUP_NEEDS[4:])
-    sigma = _positive(sigma, "sigma")
+    sigma = check_positive(sigma, "sigma")
     scaling = DecisionParams(
-        height_ref_m=_positive(height_ref_m, "height_ref_m"),
-        pickup_height_exponent=_finite(height_exponent, "height_exponent"),
+        height_ref_m=check_positive(height_ref_m, "height_ref_m"),
+        pickup_height_exponent=check_number(height_exponent, "height_exponent"),
     )
     col = {c: table[c].to_numpy(dtype=float) for c in _PICKUP_NEEDS[4:]}
     da = scaling.pickup_delta(col["height_A"]) if delta_a is None else np.asarray(delta_a, float)
@@ -282,8 +269,8 @@ def predict_passes(
     """
     require_columns(table, "table", _PASS_NEEDS)
     params = DecisionParams() if params is None else params
-    sigma_s = params.sigma_s if sigma_s is None else _positive(sigma_s, "sigma_s")
-    delta_s = params.delta_s if delta_s is None else _positive(delta_s, "delta_s")
+    sigma_s = params.sigma_s if sigma_s is None else check_positive(sigma_s, "sigma_s")
+    delta_s = params.delta_s if delta_s is None else check_positive(delta_s, "delta_s")
     alpha = pass_drive(
         table["holder_rest_target_distance"].to_numpy(dtype=float),
         holder_reach(table),

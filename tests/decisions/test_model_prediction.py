@@ -52,7 +52,7 @@ def test_pickup_drive_is_equation_6():
         pickup_drives(t, sigma=-1)
     # gamma = 0: distances in arm lengths only, no height scaling
     assert pickup_drives(t, height_exponent=0)[0] == pytest.approx(2.8 * (0.4 / 0.60 - 0.9 / 0.55))
-    with pytest.raises(InputError, match="height_exponent: expected a finite number, got nan"):
+    with pytest.raises(InputError, match="height_exponent must be a finite number, got nan"):
         pickup_drives(t, height_exponent=float("nan"))
 
 
