@@ -63,7 +63,7 @@ def parallel_map(
     func: Callable[[T], R],
     items: Iterable[T],
     *,
-    jobs: int | None = None,
+    jobs: int | None = 1,
     executor: Executor | Any | None = None,
     progress: str | None = None,
 ) -> list[R]:
@@ -75,13 +75,15 @@ def parallel_map(
         A module-level (picklable) function of one argument.
     items : iterable
         The inputs.
-    jobs : int, optional
-        Worker processes for the local pool; default all cores. ``1`` runs in this process
-        (no pickling, easiest to debug).
+    jobs : int or None, default 1
+        Worker processes for the local pool: ``1`` runs in this process (no pickling,
+        easiest to debug), ``None`` uses every core this process may use. Every public
+        function with a ``jobs`` argument passes it here, with this default and meaning.
     executor : Executor or dask.distributed.Client, optional
         Run on this executor instead of a local pool (``jobs`` is then ignored).
     progress : str, optional
-        Show a progress bar with this label.
+        Show a progress bar with this label (public functions take ``progress: bool`` and
+        choose the label).
 
     Returns
     -------

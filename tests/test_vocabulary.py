@@ -1,4 +1,8 @@
-"""Every plot function: ``ax`` keyword-only and last, and a Plot (the Axes and the data) back."""
+"""One vocabulary across the public API, checked on every function the package defines.
+
+Random steps take ``random_state`` (never ``seed``); ``jobs``, ``executor`` and ``progress``
+have one default each; plot functions take ``ax`` keyword-only and last and return a Plot.
+"""
 
 from __future__ import annotations
 
@@ -15,23 +19,41 @@ from papa_analysis.plotting import Plot
 matplotlib.use("Agg")
 
 
-def _plot_functions():
+def _public_functions():
     found = {}
     for info in pkgutil.walk_packages(papa_analysis.__path__, "papa_analysis."):
         if info.name.startswith("papa_analysis.cli") or info.name.endswith("__main__"):
             continue
         module = importlib.import_module(info.name)
         for name, obj in vars(module).items():
-            if (
-                name.startswith(("plot_", "draw_"))
-                and inspect.isfunction(obj)
-                and obj.__module__ == module.__name__
-            ):
+            public = not name.startswith("_") and inspect.isfunction(obj)
+            if public and obj.__module__ == module.__name__:
                 found[f"{module.__name__}.{name}"] = obj
     return found
 
 
-PLOTS = _plot_functions()
+PUBLIC = _public_functions()
+PLOTS = {k: f for k, f in PUBLIC.items() if k.rsplit(".", 1)[1].startswith(("plot_", "draw_"))}
+#: The one default of each shared argument.
+SHARED_DEFAULTS = {"jobs": 1, "executor": None, "progress": False}
+
+
+def test_no_public_function_calls_its_random_state_seed():
+    named_seed = [k for k, f in PUBLIC.items() if "seed" in inspect.signature(f).parameters]
+    assert named_seed == []
+
+
+@pytest.mark.parametrize("argument", sorted(SHARED_DEFAULTS))
+def test_jobs_executor_and_progress_have_one_default(argument):
+    # parallel_map's progress is the label its callers choose, not the public switch
+    found = {
+        k: inspect.signature(f).parameters[argument].default
+        for k, f in PUBLIC.items()
+        if argument in inspect.signature(f).parameters
+        and not (k == "papa_analysis.parallel.parallel_map" and argument == "progress")
+    }
+    assert found, argument
+    assert {k: v for k, v in found.items() if v != SHARED_DEFAULTS[argument]} == {}
 
 
 def test_the_walk_finds_the_plot_functions():
