@@ -10,7 +10,7 @@ REPORT_DATA ?= reports/default-study/data
 REPORT_SEED ?= 2019
 
 .DEFAULT_GOAL := help
-.PHONY: help install test lint format report simulate bench notebooks lock clean
+.PHONY: help install browser test lint format report report-pdf simulate bench notebooks lock clean
 
 help: ## list every target with one line each
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-10s %s\n", $$1, $$2}'
@@ -23,8 +23,27 @@ $(STAMP): requirements.lock pyproject.toml
 
 install: $(STAMP) ## create or refresh .venv from requirements.lock (the CLI is then .venv/bin/papa)
 
-test: $(STAMP) ## run every test (unit, reference values, notebooks) on 2 cores
-	$(BIN)/python -m pytest -n $(JOBS) -q
+# The browser tests drive Debian's chromium with its chromium-driver. Installed when missing
+# and apt-get can (root, or passwordless sudo); otherwise those tests skip and say why (-rs).
+browser: ## install chromium and chromium-driver with apt-get when missing (the browser tests)
+	@if command -v chromium >/dev/null && command -v chromedriver >/dev/null; then \
+		exit 0; \
+	elif ! command -v apt-get >/dev/null; then \
+		echo "make browser: no apt-get here; install Chromium and chromedriver yourself," \
+			"or the browser tests are skipped"; \
+	elif [ "$$(id -u)" = 0 ] || sudo -n true 2>/dev/null; then \
+		SUDO=$$([ "$$(id -u)" = 0 ] || echo sudo -n); \
+		$$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install \
+			-y -qq chromium chromium-driver >/dev/null \
+		|| echo "make browser: apt-get could not install chromium chromium-driver;" \
+			"the browser tests are skipped"; \
+	else \
+		echo "make browser: not root and no passwordless sudo; run" \
+			"'sudo apt-get install chromium chromium-driver', or the browser tests are skipped"; \
+	fi
+
+test: $(STAMP) browser ## run every test (unit, reference values, notebooks, browser) on 2 cores
+	$(BIN)/python -m pytest -n $(JOBS) -q -rs
 
 lint: $(STAMP) ## ruff format check and lint
 	$(BIN)/ruff format --check .
@@ -36,6 +55,9 @@ format: $(STAMP) ## apply ruff formatting and safe fixes
 
 report: $(STAMP) ## simulate the default study (cached) and write the report under reports/
 	$(BIN)/papa report $(REPORT_DATA) --simulate-default --seed $(REPORT_SEED) --out reports/default-study
+
+report-pdf: $(STAMP) browser ## the default study's report, also printed to reports/default-study/report.pdf
+	$(BIN)/papa report $(REPORT_DATA) --simulate-default --seed $(REPORT_SEED) --out reports/default-study --pdf
 
 simulate: $(STAMP) ## simulate the default study afresh into reports/default-study/data
 	$(BIN)/papa simulate --out $(REPORT_DATA) --seed $(REPORT_SEED) --jobs $(JOBS) --overwrite

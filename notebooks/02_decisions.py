@@ -49,7 +49,7 @@ from papa_analysis.decisions import (
     model_prediction,
     pass_decisions,
     pickup_decisions,
-    plot_tree,
+    tree_figure,
 )
 from papa_analysis.model import DecisionParams
 from papa_analysis.simulate import HumanPopulation, Protocol, StudyConfig, simulate_study
@@ -186,13 +186,12 @@ pass_trees = decision_tree_analysis(ds, "pass", min_num_obj=MIN_NODE)
 print(format_analysis(pass_trees))
 
 # %% [markdown]
-# `plot_tree` draws a fitted tree. Each leaf shows its class and, as Weka prints it, the
-# weight of the rows reaching it and how many of them it gets wrong.
+# `tree_figure` draws a fitted tree as an outline, one node per row, in a figure that grows
+# with the tree (`plot_tree` draws into axes of your own). Each leaf shows its class and, as
+# Weka prints it, the weight of the rows reaching it and how many of them it gets wrong.
 
 # %%
-fig, ax = plt.subplots(figsize=(11, 3.5))
-plot_tree(pass_trees.tree, ax=ax, fontsize=7)
-ax.set_title("final pass tree")
+fig, nodes = tree_figure(pass_trees.tree)
 plt.show()
 
 # %% [markdown]

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 from papa_analysis.cli._common import add_command
@@ -15,7 +16,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "report",
         "Run every analysis of the study on a dataset and write index.html, report.md, "
         "figures/, tables/ and provenance.json.",
-        "papa report my-study --out reports/my-study",
+        "papa report my-study --out reports/my-study --pdf",
     )
     parser.add_argument("data", help="dataset folder (holding datapackage.json)")
     parser.add_argument("--out", help="output folder (default: reports/<dataset name>/)")
@@ -28,6 +29,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         action="store_true",
         help="first simulate the default study into DATA (reused when already there with the "
         "same seed and simulator source)",
+    )
+    parser.add_argument(
+        "--pdf",
+        action="store_true",
+        help="also print the report to report.pdf beside index.html (A4, the print "
+        "stylesheet) with headless Chromium; needs Chromium and chromedriver",
     )
     parser.set_defaults(func=run)
 
@@ -46,4 +53,13 @@ def run(args: argparse.Namespace) -> int:
     print(f"stage timings: {timing}")
     if not result.warnings.empty:
         print(f"{len(result.warnings)} warning(s) listed in the report's last section")
+    if args.pdf:
+        from papa_analysis.report.browser import BrowserUnavailableError, print_pdf
+
+        try:
+            pdf = print_pdf(index, Path(result.out) / "report.pdf")
+        except BrowserUnavailableError as exc:
+            print(f"papa report: no PDF written: {exc}", file=sys.stderr)
+            return 1
+        print(f"PDF written to {pdf}")
     return 0

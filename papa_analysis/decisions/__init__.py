@@ -24,7 +24,7 @@ from papa_analysis.decisions.model_prediction import (
     predict_passes,
     predict_pickups,
 )
-from papa_analysis.decisions.plot import plot_tree
+from papa_analysis.decisions.plot import plot_tree, tree_figure
 
 __all__ = [
     "C45Classifier",
@@ -46,4 +46,5 @@ __all__ = [
     "plot_tree",
     "predict_passes",
     "predict_pickups",
+    "tree_figure",
 ]

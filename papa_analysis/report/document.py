@@ -38,12 +38,17 @@ class Figure:
 
 @dataclass(frozen=True)
 class Table:
-    """A table; ``name`` becomes ``tables/<name>.csv``. ``caption`` says what a row is."""
+    """A table; ``name`` becomes ``tables/<name>.csv``. ``caption`` says what a row is.
+
+    A long table is folded on the page (its CSV linked) unless ``fold`` is False: for the
+    few tables that are the point of their section, such as the verdicts.
+    """
 
     name: str
     data: pd.DataFrame
     caption: str
     float_format: str = "{:.3g}"
+    fold: bool = True
 
 
 @dataclass(frozen=True)
@@ -76,6 +81,9 @@ class Comparison:
         decision at alpha = .05), computed by the section.
     note : str
         What the verdict rests on.
+    from_data : bool
+        Whether the value is computed from this dataset; a statement about the model alone
+        (e.g. its critical drive) is listed but never counted in the headline.
     """
 
     statistic: str
@@ -84,6 +92,7 @@ class Comparison:
     value: str
     verdict: Literal["same", "differs", "n/a"]
     note: str = ""
+    from_data: bool = True
 
 
 @dataclass

@@ -1,4 +1,11 @@
-"""Write sections as ``index.html`` (self-contained), ``report.md``, figures and tables."""
+"""Write sections as ``index.html`` (self-contained), ``report.md``, figures and tables.
+
+The page is laid out for reading, on screen and printed: figures are shown at the size
+they were drawn (in inches, so their text keeps its point size), every table longer than
+:data:`COLLAPSE_ROWS` rows is folded into a ``<details>`` element with its CSV linked, and
+wide tables scroll inside their own box on screen and wrap on paper, never the page. The
+print stylesheet leaves folded tables out, so "Save as PDF" gives the readable document.
+"""
 
 from __future__ import annotations
 
@@ -11,21 +18,63 @@ from pathlib import Path
 
 import matplotlib.pyplot as plt
 import pandas as pd
+from PIL import Image
 
 from papa_analysis.report.document import Code, Figure, Missing, Section, Table, Text
 
+#: Tables with more rows (and text blocks with more lines) than this are folded into
+#: ``<details>``, a table with its CSV linked.
+COLLAPSE_ROWS = 15
+#: Resolution of the embedded PNGs: sharp when shown up to 1.5x their drawn size.
+FIGURE_DPI = 150
+#: Matplotlib style of every report figure: 8-9 pt text stays at 70 % or more of the
+#: page's body text both on screen (figures shown 1.2x, body 15 px) and printed (10 pt).
+FIGURE_STYLE = {
+    "font.size": 9,
+    "axes.titlesize": 9,
+    "axes.labelsize": 9,
+    "xtick.labelsize": 8,
+    "ytick.labelsize": 8,
+    "legend.fontsize": 8,
+    "figure.titlesize": 10,
+}
+#: A report figure's widest drawn size: the text width of an A4 page with 12 mm margins.
+PAGE_WIDTH_IN = 7.2
+
 CSS = """
-body{font-family:system-ui,-apple-system,Segoe UI,sans-serif;max-width:1100px;margin:2em auto;
-padding:0 1em;color:#222;line-height:1.45}
-h1{border-bottom:2px solid #444}h2{margin-top:2em;border-bottom:1px solid #bbb}
-table{border-collapse:collapse;margin:.6em 0;font-size:.9em}
-td,th{border:1px solid #ccc;padding:.2em .5em;text-align:right}th{background:#f2f2f2}
-td:first-child,th:first-child{text-align:left}
-figure{margin:1em 0}figcaption,.caption{color:#555;font-size:.9em}
-img{max-width:100%}pre{background:#f7f7f7;padding:.6em;overflow-x:auto}
+*{box-sizing:border-box}
+body{font-family:system-ui,-apple-system,Segoe UI,sans-serif;font-size:15px;color:#222;
+line-height:1.45;margin:0}
+main{max-width:62rem;margin:0 auto;padding:1em 1.2em 3em}
+h1{border-bottom:2px solid #444;font-size:1.6em;margin:.3em 0}
+h2{margin-top:1.8em;border-bottom:1px solid #bbb;font-size:1.3em}
+h3{font-size:1.05em;margin:1.2em 0 .3em}
+nav ol{display:flex;flex-wrap:wrap;gap:.2em 1.4em;list-style:none;padding:0;margin:.5em 0;
+font-size:.9em}
+.scroll{overflow-x:auto;max-width:100%}
+table{border-collapse:collapse;margin:.4em 0;font-size:.85em}
+td,th{border:1px solid #ccc;padding:.15em .45em;text-align:right;vertical-align:top}
+th{background:#f2f2f2}td:first-child,th:first-child{text-align:left}
+table.wrap td,table.wrap th{text-align:left;overflow-wrap:anywhere}
+figure{margin:1em 0}figure img{display:block;width:calc(1.2*var(--w));max-width:100%;height:auto}
+figcaption,.caption{color:#555;font-size:.88em}
+pre{background:#f7f7f7;padding:.6em;overflow-x:auto;font-size:.8em}
+details{margin:.5em 0}summary{cursor:pointer;color:#333}
 .missing{background:#fff4e5;border-left:4px solid #f0a020;padding:.4em .8em}
 .banner{background:#e8f0fe;border-left:4px solid #3a6fd8;padding:.6em 1em}
+.facts{display:grid;grid-template-columns:repeat(auto-fit,minmax(16rem,1fr));gap:0 1.5em}
+.headline{font-size:1.1em;font-weight:600}
 .same{color:#137333}.differs{color:#b3261e}code{background:#f4f4f4;padding:0 .2em}
+@page{size:A4;margin:12mm}
+@media print{
+body{font-size:10pt}main{max-width:none;padding:0}
+h2{break-after:avoid;margin-top:1.2em}h3{break-after:avoid}
+figure,.missing{break-inside:avoid}figure img{width:var(--w)}
+.scroll{overflow:visible}table{font-size:8pt}
+td,th{overflow-wrap:anywhere}pre{white-space:pre-wrap;font-size:7.5pt}
+details:not([open])>*:not(summary){display:none}
+a{color:inherit;text-decoration:none}.print-hide{display:none}
+}
 """
 
 
@@ -40,7 +89,7 @@ def write_outputs(out: Path, title: str, banner: str, sections: Sequence[Section
     ]
     md_parts = [f"# {title}", "", f"> {banner}", ""]
     for section in sections:
-        html_parts.append(f"<h2 id='{section.key}'>{html.escape(section.title)}</h2>")
+        html_parts.append(f"<section id='{section.key}'><h2>{html.escape(section.title)}</h2>")
         md_parts += [f"## {section.title}", ""]
         if section.paper_ref:
             html_parts.append(f"<p class='caption'>Paper: {html.escape(section.paper_ref)}</p>")
@@ -49,11 +98,13 @@ def write_outputs(out: Path, title: str, banner: str, sections: Sequence[Section
             h, m = _render_block(block, out)
             html_parts.append(h)
             md_parts += [m, ""]
+        html_parts.append("</section>")
     page = (
         "<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
-        f"<title>{html.escape(title)}</title><style>{CSS}</style></head><body>"
+        "<meta name='viewport' content='width=device-width, initial-scale=1'>"
+        f"<title>{html.escape(title)}</title><style>{CSS}</style></head><body><main>"
         + "\n".join(html_parts)
-        + "</body></html>\n"
+        + "</main></body></html>\n"
     )
     (out / "index.html").write_text(page, encoding="utf-8")
     (out / "report.md").write_text("\n".join(md_parts) + "\n", encoding="utf-8")
@@ -61,14 +112,18 @@ def write_outputs(out: Path, title: str, banner: str, sections: Sequence[Section
 
 def _toc(sections: Sequence[Section]) -> str:
     items = "".join(f"<li><a href='#{s.key}'>{html.escape(s.title)}</a></li>" for s in sections)
-    return f"<nav><ol>{items}</ol></nav>"
+    return f"<nav aria-label='Contents'><ol>{items}</ol></nav>"
 
 
 def _render_block(block: object, out: Path) -> tuple[str, str]:
     if isinstance(block, Text):
         return f"<p>{_inline(block.text)}</p>", block.text
     if isinstance(block, Code):
-        return f"<pre>{html.escape(block.text)}</pre>", f"```\n{block.text}\n```"
+        pre = f"<pre>{html.escape(block.text)}</pre>"
+        n = block.text.count("\n") + 1
+        if n > COLLAPSE_ROWS:
+            pre = f"<details><summary>As text, {n} lines</summary>{pre}</details>"
+        return pre, f"```\n{block.text}\n```"
     if isinstance(block, Missing):
         text = f"Not computed: {block.what} — {block.why}"
         return (
@@ -76,31 +131,56 @@ def _render_block(block: object, out: Path) -> tuple[str, str]:
             f"> **Not computed:** {block.what} — {block.why}",
         )
     if isinstance(block, Figure):
-        png = out / "figures" / f"{block.name}.png"
-        buffer = io.BytesIO()
-        block.figure.savefig(buffer, format="png", dpi=110, bbox_inches="tight")
-        png.write_bytes(buffer.getvalue())
-        block.figure.savefig(out / "figures" / f"{block.name}.svg", bbox_inches="tight")
-        plt.close(block.figure)
-        data = base64.b64encode(buffer.getvalue()).decode("ascii")
-        cap = html.escape(block.caption)
-        h = (
-            f"<figure><img alt='{cap}' src='data:image/png;base64,{data}'>"
-            f"<figcaption>{cap}</figcaption></figure>"
-        )
-        return h, f"![{block.caption}](figures/{block.name}.png)\n\n*{block.caption}*"
+        return _render_figure(block, out)
     if isinstance(block, Table):
-        block.data.to_csv(out / "tables" / f"{block.name}.csv", index=False)
-        shown = _formatted(block.data, block.float_format)
-        h = (
-            f"<p class='caption'>{html.escape(block.caption)} "
-            f"(<code>tables/{block.name}.csv</code>)</p>"
-            + shown.to_html(index=False, escape=True, na_rep="", classes="data")
-            .replace("<td>same</td>", "<td class='same'>same</td>")
-            .replace("<td>differs</td>", "<td class='differs'>differs</td>")
-        )
-        return h, f"*{block.caption}* (`tables/{block.name}.csv`)\n\n{_markdown_table(shown)}"
+        return _render_table(block, out)
     raise TypeError(f"cannot render {type(block).__name__}")
+
+
+def _render_figure(block: Figure, out: Path) -> tuple[str, str]:
+    buffer = io.BytesIO()
+    block.figure.savefig(buffer, format="png", dpi=FIGURE_DPI, bbox_inches="tight")
+    (out / "figures" / f"{block.name}.png").write_bytes(buffer.getvalue())
+    block.figure.savefig(out / "figures" / f"{block.name}.svg", bbox_inches="tight")
+    plt.close(block.figure)
+    width_px, height_px = Image.open(io.BytesIO(buffer.getvalue())).size
+    # Shown 1.2x its drawn size on screen (CSS inches), at its drawn size on paper; never
+    # wider than the text column, so a figure cannot widen the page.
+    width_in = width_px / FIGURE_DPI
+    data = base64.b64encode(buffer.getvalue()).decode("ascii")
+    cap = html.escape(block.caption)
+    h = (
+        f"<figure><img style='--w:{width_in:.2f}in' alt='{cap}' width='{width_px}' "
+        f"height='{height_px}' src='data:image/png;base64,{data}'>"
+        f"<figcaption>{cap} <a class='print-hide' href='figures/{block.name}.svg'>"
+        "(SVG, zoomable)</a></figcaption></figure>"
+    )
+    return h, f"![{block.caption}](figures/{block.name}.png)\n\n*{block.caption}*"
+
+
+def _render_table(block: Table, out: Path) -> tuple[str, str]:
+    csv = f"tables/{block.name}.csv"
+    block.data.to_csv(out / csv, index=False)
+    shown = _formatted(block.data, block.float_format)
+    classes = "data wrap" if len(shown.columns) > 6 else "data"
+    grid = (
+        shown.to_html(index=False, escape=True, na_rep="", classes=classes, border=0)
+        .replace("<td>same</td>", "<td class='same'>same</td>")
+        .replace("<td>differs</td>", "<td class='differs'>differs</td>")
+    )
+    caption = html.escape(block.caption)
+    link = f"<a href='{csv}'>{csv}</a>"
+    n = len(shown)
+    if n > COLLAPSE_ROWS and block.fold:
+        h = (
+            f"<details><summary>{caption} — {n} rows ({link})</summary>"
+            f"<div class='scroll'>{grid}</div></details>"
+        )
+        md = f"*{block.caption}* — {n} rows in [`{csv}`]({csv})"
+    else:
+        h = f"<p class='caption'>{caption} ({link})</p><div class='scroll'>{grid}</div>"
+        md = f"*{block.caption}* (`{csv}`)\n\n{_markdown_table(shown)}"
+    return h, md
 
 
 def _formatted(df: pd.DataFrame, float_format: str) -> pd.DataFrame:

@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import matplotlib.pyplot as plt
 import pandas as pd
 from tqdm.auto import tqdm
 
@@ -26,7 +27,7 @@ from papa_analysis import __version__
 from papa_analysis.errors import PapaError
 from papa_analysis.io.dataset import Dataset
 from papa_analysis.report.document import Comparison, Missing, Section, Table, Text
-from papa_analysis.report.render import write_outputs
+from papa_analysis.report.render import FIGURE_STYLE, write_outputs
 
 
 @dataclass
@@ -98,6 +99,35 @@ def build_report(
     """
     ctx = context or Context()
     out = Path(out)
+    # Figures drawn by every stage, and their rendering, share the report's text sizes.
+    with plt.rc_context(FIGURE_STYLE):
+        sections, caught, timings = _run_stages(dataset, stages, ctx, progress)
+        warnings_df = pd.DataFrame(
+            _skipped(sections) + caught, columns=["stage", "category", "message"]
+        ).drop_duplicates(ignore_index=True)
+        sections.insert(0, _summary_section(sections, dataset, warnings_df))
+        sections.append(_warnings_section(warnings_df))
+        title = f"papa-analysis report: {dataset.meta.name}"
+        write_outputs(out, title, _banner(dataset), sections)
+    timings_df = pd.DataFrame(timings)
+    provenance = {
+        "papa_analysis_version": __version__,
+        "python": platform.python_version(),
+        "dataset": dataset.meta.name,
+        "dataset_simulated": dataset.meta.simulated,
+        "dataset_hash": dataset_hash(dataset_path) if dataset_path else None,
+        "dataset_provenance": dataset.meta.provenance,
+        "seed": ctx.seed,
+        "options": ctx.options,
+        "timings_s": {r["stage"]: round(r["seconds"], 3) for r in timings},
+    }
+    (out / "provenance.json").write_text(json.dumps(provenance, indent=2, default=str) + "\n")
+    return ReportResult(out, tuple(sections), warnings_df, timings_df)
+
+
+def _run_stages(
+    dataset: Dataset, stages: Sequence[Stage], ctx: Context, progress: bool
+) -> tuple[list[Section], list[dict[str, str]], list[dict[str, Any]]]:
     sections: list[Section] = []
     caught: list[dict[str, str]] = []
     timings: list[dict[str, Any]] = []
@@ -118,24 +148,7 @@ def build_report(
             for w in recorded
         ]
         sections.append(section)
-    warnings_df = pd.DataFrame(caught, columns=["stage", "category", "message"]).drop_duplicates()
-    timings_df = pd.DataFrame(timings)
-    sections.insert(0, _comparison_section(sections, dataset))
-    sections.append(_warnings_section(warnings_df))
-    write_outputs(out, f"papa-analysis report: {dataset.meta.name}", _banner(dataset), sections)
-    provenance = {
-        "papa_analysis_version": __version__,
-        "python": platform.python_version(),
-        "dataset": dataset.meta.name,
-        "dataset_simulated": dataset.meta.simulated,
-        "dataset_hash": dataset_hash(dataset_path) if dataset_path else None,
-        "dataset_provenance": dataset.meta.provenance,
-        "seed": ctx.seed,
-        "options": ctx.options,
-        "timings_s": {r["stage"]: round(r["seconds"], 3) for r in timings},
-    }
-    (out / "provenance.json").write_text(json.dumps(provenance, indent=2, default=str) + "\n")
-    return ReportResult(out, tuple(sections), warnings_df, timings_df)
+    return sections, caught, timings
 
 
 def dataset_hash(path: str | Path) -> str:
@@ -159,29 +172,98 @@ def _banner(dataset: Dataset) -> str:
     return "These are recorded data; the paper's values are shown beside them for comparison."
 
 
-def _comparison_section(sections: Sequence[Section], dataset: Dataset) -> Section:
+def _summary_section(
+    sections: Sequence[Section], dataset: Dataset, warnings_df: pd.DataFrame
+) -> Section:
+    """The first screen: what the dataset is, what was and was not computed, the verdicts."""
+    section = Section("summary", "At a glance: this dataset and the paper", "")
+    section.add(Text(_dataset_facts(dataset)))
+    done = [s.title for s in sections if not any(isinstance(b, Missing) for b in s.blocks)]
+    partial = [s for s in sections if any(isinstance(b, Missing) for b in s.blocks)]
+    if done:
+        section.add(Text("Computed: " + "; ".join(done) + "."))
+    for s in partial:
+        for block in s.blocks:
+            if isinstance(block, Missing):
+                where = "" if block.what == s.title else f" ({s.title})"
+                section.add(Missing(block.what + where, block.why))
+    if not warnings_df.empty:
+        section.add(
+            Text(
+                f"{len(warnings_df)} warning(s) from the analyses are listed in the last "
+                "section, *Warnings from the analyses*."
+            )
+        )
     rows = [c for s in sections for c in s.comparisons]
-    section = Section(
-        "paper-vs-dataset", "Paper vs this dataset", "every statistic the paper reports"
-    )
     if not rows:
-        return section.add(Missing("the comparison table", "no section produced a comparison"))
+        return section.add(Missing("the comparison with the paper", "no section produced one"))
     table = pd.DataFrame([c.__dict__ for c in rows], columns=list(Comparison.__dataclass_fields__))
-    kind = "simulated" if dataset.meta.simulated else "recorded"
-    n_same = int((table["verdict"] == "same").sum())
-    section.add(
-        Text(
-            f"On this {kind} dataset {n_same} of {len(table)} published results lead to "
-            "the same conclusion (same direction, same significance decision at "
-            "alpha = .05); each value below is computed from the data."
-        ),
-        Table("paper_vs_dataset", table, "One row per published statistic."),
-    )
+    section.add(Text(_headline(table, dataset)), Table("paper_vs_dataset", table, _TABLE_CAPTION, fold=False))
     return section
+
+
+_TABLE_CAPTION = (
+    "One row per published result; from_data is False for statements about the model alone."
+)
+
+
+def _dataset_facts(dataset: Dataset) -> str:
+    kind = "simulated" if dataset.meta.simulated else "recorded"
+    conditions = dataset.sessions["condition"].value_counts()
+    per_condition = ", ".join(f"{n} {c}" for c, n in conditions.sort_index().items())
+    points = ", ".join(sorted(dataset.frames["point"].astype(str).unique()))
+    kinds = dataset.participants["kind"].value_counts()
+    actors = ", ".join(f"{n} {k}{'s' if n != 1 else ''}" for k, n in kinds.sort_index().items())
+    return (
+        f"*{dataset.meta.name}*, {kind}: {len(dataset.sessions)} sessions ({per_condition}), "
+        f"{len(dataset.participants)} actors ({actors}), {len(dataset.blocks)} blocks, "
+        f"{len(dataset.trials):,} trials and {len(dataset.frames):,} frame rows "
+        f"(tracked points: {points})."
+    )
+
+
+def _headline(table: pd.DataFrame, dataset: Dataset) -> str:
+    """Count only what this dataset decided; say what the rest is."""
+    kind = "simulated" if dataset.meta.simulated else "recorded"
+    data = table[table["from_data"].astype(bool)]
+    n_model = len(table) - len(data)
+    model_note = (
+        f" {n_model} further row(s) state properties of the model alone and are not counted."
+        if n_model
+        else ""
+    )
+    if data.empty:
+        return (
+            f"No published result could be computed from this {kind} dataset, so it neither "
+            f"agrees nor disagrees with the paper.{model_note}"
+        )
+    n_same = int((data["verdict"] == "same").sum())
+    n_diff = int((data["verdict"] == "differs").sum())
+    return (
+        f"On this {kind} dataset, {n_same} of the {len(data)} published results computed from "
+        f"its data lead to the same conclusion (same direction, same significance decision "
+        f"at alpha = .05), {n_diff} differ{'s' if n_diff == 1 else ''}.{model_note}"
+    )
 
 
 def _warnings_section(df: pd.DataFrame) -> Section:
     section = Section("warnings", "Warnings from the analyses", "")
     if df.empty:
-        return section.add(Text("No analysis raised a warning."))
-    return section.add(Table("warnings", df, "Every warning raised while building the report."))
+        return section.add(Text("No analysis raised a warning and every analysis ran."))
+    return section.add(
+        Table(
+            "warnings",
+            df,
+            "Every analysis not computed, and every warning raised while building the report.",
+        )
+    )
+
+
+def _skipped(sections: Sequence[Section]) -> list[dict[str, str]]:
+    """Each part a section could not compute, as a row of the warnings table."""
+    return [
+        {"stage": s.key, "category": "not computed", "message": f"{b.what}: {b.why}"}
+        for s in sections
+        for b in s.blocks
+        if isinstance(b, Missing)
+    ]

@@ -66,9 +66,13 @@ def test_missing_section_says_why_and_warnings_are_listed(tmp_path):
     result = build_report(ds, tmp_path / "r", STAGES, progress=False)
     md = (result.out / "report.md").read_text()
     assert "**Not computed:** Pass locations — the dataset has no passes" in md
-    assert result.warnings["message"].tolist() == ["3 trials excluded for tracking gaps"]
+    # a skipped analysis is listed with the warnings, so nothing left out goes unmentioned
+    assert result.warnings[["category", "message"]].values.tolist() == [
+        ["not computed", "Pass locations: the dataset has no passes"],
+        ["UserWarning", "3 trials excluded for tracking gaps"],
+    ]
     assert "3 trials excluded for tracking gaps" in md
-    assert [s.key for s in result.sections] == ["paper-vs-dataset", "ok", "nopass", "warnings"]
+    assert [s.key for s in result.sections] == ["summary", "ok", "nopass", "warnings"]
     table = pd.read_csv(result.out / "tables" / "paper_vs_dataset.csv")
     assert table.loc[0, "value"] == 4800 and table.loc[0, "verdict"] == "same"
 
@@ -80,3 +84,41 @@ def test_bugs_in_a_stage_are_not_hidden(tmp_path):
     ds = load_dataset(EXAMPLE)
     with pytest.raises(ZeroDivisionError):
         build_report(ds, tmp_path / "r", [Stage("b", "B", "", broken)], progress=False)
+
+
+def _model_only(dataset, ctx, section):
+    section.comparisons.append(
+        Comparison("critical drive", "Section 1", "0.35", "0.385", "same", from_data=False)
+    )
+
+
+def test_headline_counts_only_statistics_from_the_data(tmp_path):
+    ds = load_dataset(EXAMPLE)
+    stages = [Stage("model", "Model", "", _model_only)]
+    result = build_report(ds, tmp_path / "model", stages, progress=False)
+    md = (result.out / "report.md").read_text()
+    assert "No published result could be computed from this" in md
+    assert "1 further row(s) state properties of the model alone" in md
+    assert " of 1 published results" not in md
+    both = build_report(ds, tmp_path / "both", [*STAGES, *stages], progress=False)
+    md = (both.out / "report.md").read_text()
+    assert "1 of the 1 published results computed from its data" in md
+
+
+def test_long_tables_fold_and_wide_tables_scroll_in_their_box(tmp_path):
+    def tables(dataset, ctx, section):
+        section.add(
+            Table("long", pd.DataFrame({"i": range(40)}), "Forty rows."),
+            Table("short", pd.DataFrame({"i": range(3)}), "Three rows."),
+        )
+
+    ds = load_dataset(EXAMPLE)
+    out = build_report(ds, tmp_path / "r", [Stage("t", "T", "", tables)], progress=False).out
+    page = (out / "index.html").read_text()
+    long_at, short_at = page.index("Forty rows."), page.index("Three rows.")
+    assert page.rfind("<details>", 0, long_at) > page.rfind("</details>", 0, long_at)
+    assert "40 rows (<a href='tables/long.csv'>" in page
+    assert page.rfind("<details>", 0, short_at) < page.rfind("</details>", 0, short_at)
+    assert page.count("<div class='scroll'>") >= 2
+    md = (out / "report.md").read_text()
+    assert "40 rows in [`tables/long.csv`]" in md and "| 2 |" in md

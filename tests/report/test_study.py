@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 
 import pandas as pd
-import pytest
 
 from papa_analysis.cli import main
 from papa_analysis.io import save_dataset
@@ -13,24 +12,20 @@ from papa_analysis.report.study import STAGES, ensure_default_study, report_data
 from papa_analysis.simulate import Protocol, StudyConfig, simulate_study
 
 
-@pytest.fixture(scope="module")
-def small_study(tmp_path_factory):
-    config = StudyConfig(protocol=Protocol(n_blocks=2, n_trials=40))
-    ds = simulate_study(
-        n_hhi=3, n_deception=2, n_informed=2, seed=5, config=config, jobs=1, name="small-study"
-    )
-    return save_dataset(ds, tmp_path_factory.mktemp("data") / "small-study")
-
-
 def test_every_section_is_present(small_study, tmp_path):
     result = report_dataset(small_study, tmp_path / "report", seed=1, jobs=1, progress=False)
     md = (result.out / "report.md").read_text()
     for stage in STAGES:
         assert f"## {stage.title}" in md, stage.title
-    assert "## Paper vs this dataset" in md and "## Warnings from the analyses" in md
+    assert "## At a glance: this dataset and the paper" in md
+    assert "## Warnings from the analyses" in md
     assert "SIMULATED data" in md
     for fig in (
+        "fig3_task_layout",
         "fig2_potentials_hysteresis",
+        "tree_pickup",
+        "fig7_division_of_labour",
+        "emd_by_group",
         "fig4_gap_values",
         "fig5_heatmap_and_profile",
         "fig7_pass_percentages",
@@ -64,8 +59,18 @@ def test_dataset_without_hai_says_why(small_study, tmp_path):
     )
     path = save_dataset(sub, tmp_path / "hhi-only")
     result = report_dataset(path, tmp_path / "r", progress=False, jobs=1)
-    md = (result.out / "report.md").read_text()
-    assert md.count("the dataset has no HAI sessions") == 3
+    missing = {s.key: b.why for s in result.sections[1:] for b in s.blocks if _is_missing(b)}
+    assert set(missing) == {"division", "pass-percentages", "questionnaire"}
+    assert "the dataset has no HAI sessions" in missing["division"]
+    # heat maps and same-side EMDs need no second condition
+    for fig in ("fig8_heatmaps_by_condition", "emd_by_group", "fig5_heatmap_and_profile"):
+        assert (result.out / "figures" / f"{fig}.png").exists(), fig
+    skipped = result.warnings[result.warnings["category"] == "not computed"]
+    assert set(skipped["stage"]) == set(missing)
+
+
+def _is_missing(block):
+    return type(block).__name__ == "Missing"
 
 
 def test_cli_report(small_study, tmp_path, capsys):
@@ -122,4 +127,16 @@ def test_log_without_disc_reports_movements_and_says_why(tmp_path):
     md = (result.out / "report.md").read_text()
     assert md.count("no 'disc' point") >= 3
     assert re.search(r"Instead, \d+ hand movements segmented from speed alone", md)
-    assert (result.out / "figures" / "fig5_heatmap_and_profile.png").exists()
+    for fig in ("fig5_heatmap_and_profile", "fig8_heatmaps_by_condition", "emd_by_group"):
+        assert (result.out / "figures" / f"{fig}.png").exists(), fig
+    # the only comparison left is about the model, so no headline claims agreement
+    assert "No published result could be computed from this recorded dataset" in md
+    assert "published results lead to the same conclusion" not in md
+    # two participants give no meaningful 95 % band: flagged, not drawn
+    messages = " ".join(result.warnings["message"])
+    assert "band over only 2 participant(s)" in messages
+    drawn = pd.read_csv(result.out / "tables" / "speed_profile_movements.csv")
+    assert drawn[["ci_low", "ci_high"]].isna().all().all()
+    # every skipped part is in the warnings
+    skipped = result.warnings[result.warnings["category"] == "not computed"]
+    assert len(skipped) >= 3

@@ -11,6 +11,7 @@ from papa_analysis.errors import NotIdentifiableError
 from papa_analysis.events import subtask_segments
 from papa_analysis.events.segments import SubtaskSegments
 from papa_analysis.io.dataset import Dataset
+from papa_analysis.report.render import PAGE_WIDTH_IN
 from papa_analysis.report.runner import Context
 
 ALPHA = 0.05
@@ -42,11 +43,11 @@ def sessions_of(dataset: Dataset, *conditions: str) -> list[str]:
     return s.loc[s["condition"].isin(conditions), "session_id"].astype(str).tolist()
 
 
-def new_axes(ncols: int = 1, width: float = 6.0, height: float = 4.0) -> tuple[Figure, list[Axes]]:
-    """A figure with ``ncols`` axes side by side."""
-    fig, axes = plt.subplots(
-        1, ncols, figsize=(width * ncols, height), squeeze=False, layout="constrained"
-    )
+def new_axes(
+    ncols: int = 1, width: float = PAGE_WIDTH_IN, height: float = 3.0
+) -> tuple[Figure, list[Axes]]:
+    """A figure ``width`` inches wide (the text column by default) with ``ncols`` axes."""
+    fig, axes = plt.subplots(1, ncols, figsize=(width, height), squeeze=False, layout="constrained")
     return fig, list(axes[0])
 
 

@@ -3,9 +3,7 @@ model's trial-by-trial validation and fitted parameters (section 3.1)."""
 
 from __future__ import annotations
 
-import matplotlib.pyplot as plt
-
-from papa_analysis.decisions import decision_tree_analysis, model_prediction, plot_tree
+from papa_analysis.decisions import decision_tree_analysis, model_prediction, tree_figure
 from papa_analysis.decisions.analysis import PAPER_RESULTS
 from papa_analysis.errors import NotIdentifiableError
 from papa_analysis.fit import fit_pass, fit_pickup
@@ -58,10 +56,16 @@ def build_trees(dataset: Dataset, ctx: Context, section: Section) -> None:
             Code(result.tree_text or "(a single leaf)"),
         )
         if result.tree is not None:
-            width = max(9.0, 2.4 * result.tree.n_leaves_)  # room for sibling edge labels
-            fig, ax = plt.subplots(figsize=(width, 3.6), layout="constrained")
-            plot_tree(result.tree, ax=ax)
-            section.add(Figure(f"tree_{decision}", fig, f"The final {decision} tree."))
+            fig, _ = tree_figure(result.tree)
+            section.add(
+                Figure(
+                    f"tree_{decision}",
+                    fig,
+                    f"The final {decision} tree, {result.tree.n_leaves_} leaves: each row a "
+                    "node, its branch test then its own test, or at a leaf the class and "
+                    "(weight/errors) as Weka prints them.",
+                )
+            )
         section.add(
             Table(f"tree_{decision}_summary", result.summary, "Ours beside the paper's."),
             Table(f"tree_{decision}_attributes", result.attributes, "Final attributes."),

@@ -3,19 +3,17 @@ per condition (Figure 8) and their earth mover's distances at pair and individua
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 from scipy import stats
 
 from papa_analysis.errors import NotIdentifiableError
-from papa_analysis.heatmaps import (
-    dataset_signatures,
-    mean_emd_per_unit,
-    pairwise_emd,
-    plot_heatmap,
-    trajectory_histogram,
-)
+from papa_analysis.heatmaps import dataset_signatures, mean_emd_per_unit, pairwise_emd
 from papa_analysis.io.dataset import Dataset
-from papa_analysis.report.document import Comparison, Figure, Section, Table, Text
+from papa_analysis.report.document import Comparison, Figure, Missing, Section, Table, Text
+from papa_analysis.report.figures import MIN_UNITS, condition_heatmaps, group_values_axes
+from papa_analysis.report.render import PAGE_WIDTH_IN
 from papa_analysis.report.runner import Context, Stage
 from papa_analysis.report.sections._common import ALPHA, fmt_p, new_axes, sessions_of, verdict
 from papa_analysis.stats import division_of_labour, emd_comparisons, pass_percentages
@@ -38,6 +36,24 @@ def _comparison_tables(section: Section, name: str, result: GroupComparison) -> 
             section.add(Table(f"{name}_{part}", table, f"{result.measure}: {part}."))
     if result.notes:
         section.add(Text("Notes: " + " ".join(result.notes)))
+
+
+def _group_figure(result: GroupComparison, name: str, ylabel: str, title: str, ref: str) -> Figure:
+    """One panel of Figure 7: each group's mean ± SD (SD from 3 units up) and every unit."""
+    fig, (ax,) = new_axes(1, width=0.7 * PAGE_WIDTH_IN, height=2.8)
+    drawn = group_values_axes(
+        ax, result.values, result.between, result.dv, CONDITIONS, ylabel=ylabel, title=title
+    )
+    few = drawn.loc[~drawn["sd_drawn"], "group"].tolist()
+    if few:
+        warnings.warn(
+            f"{result.measure}: fewer than {MIN_UNITS} units in {', '.join(few)}; "
+            "no SD bar drawn there",
+            UserWarning,
+            stacklevel=2,
+        )
+    spread = "" if not few else f" No SD bar where a group has fewer than {MIN_UNITS} units."
+    return Figure(name, fig, f"{title}: mean ± SD and each {result.unit} {ref}.{spread}")
 
 
 def _tukey_p(result: GroupComparison, a: str, b: str) -> tuple[float, float]:
@@ -63,6 +79,15 @@ def build_division(dataset: Dataset, ctx: Context, section: Section) -> None:
         Text(
             "Per pair: |share of trials in which one actor initiated the pick-up − the "
             "other's|, in percent, compared across conditions."
+        )
+    )
+    section.add(
+        _group_figure(
+            result,
+            "fig7_division_of_labour",
+            "difference in pick-ups (%)",
+            "Division of labour per pair",
+            "(cf. Figure 7, left)",
         )
     )
     _comparison_tables(section, "division_of_labour", result)
@@ -99,24 +124,18 @@ def build_passes(dataset: Dataset, ctx: Context, section: Section) -> None:
         dataset.trials, dataset.blocks, dataset.sessions, dataset.participants
     )
     values = result.values
-    fig, (ax,) = new_axes(1, width=6.5)
-    groups = [g for g in CONDITIONS if g in set(values[result.between])]
-    for i, group in enumerate(groups):
-        v = values.loc[values[result.between] == group, result.dv].dropna()
-        ax.bar(i, v.mean(), yerr=v.std(ddof=1) if len(v) > 1 else 0, color="0.6", capsize=4)
-        ax.scatter(np.full(len(v), i) + np.linspace(-0.15, 0.15, len(v)), v, s=10, color="k")
-    ax.set(
-        xticks=range(len(groups)),
-        xticklabels=groups,
-        ylabel="passes per pick-up (%)",
-        title="Pass percentages per actor (mean ± SD)",
-    )
     section.add(
         Text(
             "Per actor: passes / pick-ups in percent; HAI groups hold the human and the "
             "agent of each session."
         ),
-        Figure("fig7_pass_percentages", fig, "Pass percentages per condition (cf. Figure 7)."),
+        _group_figure(
+            result,
+            "fig7_pass_percentages",
+            "passes per pick-up (%)",
+            "Pass percentages per actor",
+            "(cf. Figure 7, right)",
+        ),
         Table("pass_percentages_values", values, "One row per actor."),
     )
     _comparison_tables(section, "pass_percentages", result)
@@ -164,29 +183,20 @@ def build_passes(dataset: Dataset, ctx: Context, section: Section) -> None:
 
 
 def build_trajectories(dataset: Dataset, ctx: Context, section: Section) -> None:
-    """Heat maps per condition and EMD between trajectory signatures (pair and individual)."""
-    _require_hai(dataset)
-    g = dataset.geometry
-    hhi, hai = sessions_of(dataset, "HHI"), sessions_of(dataset, "HAI-deception", "HAI-informed")
-    if not hhi:
-        raise NotIdentifiableError("the dataset has no HHI sessions")
-    fig, (top, bottom) = new_axes(2, width=6.2)
-    frames = dataset.frames
-    for ax, session, label in (
-        (top, hai[0], "HAI participant with PAPA"),
-        (bottom, hhi[0], "HHI pair"),
-    ):
-        hist = trajectory_histogram(
-            frames[frames["session_id"] == session], bins="figure8", geometry=g
-        )
-        plot_heatmap(hist, ax=ax, geometry=g, title=f"{label} ({session})")
+    """Heat maps per condition and EMD between trajectory signatures (pair and individual).
+
+    Runs on any dataset with hand positions: with one condition only, the heat map and the
+    EMDs within that condition are shown and the across-condition tests are left out.
+    """
+    fig, panels = condition_heatmaps(dataset.frames, dataset.sessions, dataset.geometry, CONDITIONS)
     section.add(
         Figure(
             "fig8_heatmaps_by_condition",
             fig,
-            "Hand positions on the 150 x 133 grid, 64-level colour map: an HAI session "
-            "and an HHI pair (cf. Figure 8).",
-        )
+            "Hand positions of every session of each condition on the 150 x 133 grid, "
+            "64-level colour map (cf. Figure 8).",
+        ),
+        Table("heatmap_panels", panels, "Sessions and frame rows behind each heat map."),
     )
     pair_sig = dataset_signatures(dataset, level="pair")
     actor_sig = dataset_signatures(dataset, level="actor")
@@ -197,8 +207,10 @@ def build_trajectories(dataset: Dataset, ctx: Context, section: Section) -> None
     actors = pairwise_emd(
         actor_sig, within=("agent_group", "block", "side"), jobs=ctx.jobs, progress=False
     )
-    per_pair = mean_emd_per_unit(pairs).assign(level="pair")
-    per_actor = mean_emd_per_unit(actors.drop(columns="side")).assign(level="individual")
+    if pairs.empty and actors.empty:
+        raise NotIdentifiableError(
+            "no two signatures share a condition and block, so no EMD can be computed"
+        )
     section.add(
         Text(
             "Signatures: 50 x 62 histograms of hand positions per block, per pair and per "
@@ -213,16 +225,41 @@ def build_trajectories(dataset: Dataset, ctx: Context, section: Section) -> None
         Table(
             "emd_pairwise_individual_level",
             actors,
-            "EMD between actors of the same group and block.",
+            "EMD between actors of the same group, block and side.",
         ),
     )
-    for level, per_unit, group in (
-        ("pair", per_pair, "condition"),
-        ("individual", per_actor, "agent_group"),
+    results = {}
+    for level, emd, group, drop in (
+        ("pair", pairs, "condition", []),
+        ("individual", actors, "agent_group", ["side"]),
     ):
-        result = emd_comparisons(per_unit.drop(columns="level"), group=group)["emd"]
+        if emd.empty:
+            section.add(Missing(f"the {level}-level EMD", "no two units share a group and block"))
+            continue
+        per_unit = mean_emd_per_unit(emd.drop(columns=drop))
+        results[level] = emd_comparisons(per_unit, group=group)["emd"]
+    section.add(_emd_figure(results))
+    for level, result in results.items():
         _comparison_tables(section, f"emd_{level}", result)
-        _emd_verdicts(section, level, result)
+        if sessions_of(dataset, "HAI-deception", "HAI-informed") and sessions_of(dataset, "HHI"):
+            _emd_verdicts(section, level, result)
+
+
+def _emd_figure(results: dict[str, GroupComparison]) -> Figure:
+    fig, axes = new_axes(len(results), height=2.8)
+    orders = {"pair": CONDITIONS, "individual": ("human in HHI", "human in HAI", "agent in HAI")}
+    for ax, (level, result) in zip(axes, results.items(), strict=True):
+        group_values_axes(
+            ax, result.values, result.between, "emd", orders[level],
+            ylabel="mean EMD to the others (m)", title=f"{level} level",
+        )  # fmt: skip
+        ax.tick_params(axis="x", labelrotation=15)
+    return Figure(
+        "emd_by_group",
+        fig,
+        "Each unit's mean EMD to the others of its group and block: mean ± SD (from 3 units "
+        "up) and every unit.",
+    )
 
 
 def _emd_verdicts(section: Section, level: str, result: GroupComparison) -> None:
@@ -266,7 +303,7 @@ STAGES = [
     ),
     Stage(
         "trajectories",
-        "Trajectory heat maps and EMD (HHI vs HAI)",
+        "Trajectory heat maps and EMD",
         "Section 4.2.2, Figure 8",
         build_trajectories,
     ),

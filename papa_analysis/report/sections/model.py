@@ -1,18 +1,20 @@
-"""The model: decision potentials (Figure 2) and hysteresis."""
+"""The task layout (Figure 3) and the model: decision potentials (Figure 2), hysteresis."""
 
 from __future__ import annotations
 
+from papa_analysis.geometry import TaskGeometry
 from papa_analysis.io.dataset import Dataset
 from papa_analysis.model.decision import CRITICAL_ALPHA
 from papa_analysis.model.plot import plot_hysteresis, plot_potentials
-from papa_analysis.report.document import Comparison, Figure, Section, Text
+from papa_analysis.report.document import Comparison, Figure, Section, Table, Text
+from papa_analysis.report.figures import task_layout_figure
 from papa_analysis.report.runner import Context, Stage
 from papa_analysis.report.sections._common import new_axes
 
 
 def build(dataset: Dataset, ctx: Context, section: Section) -> None:
     """Figure 2 and the bifurcation diagram of the decision system (no data needed)."""
-    fig, (left, right) = new_axes(2, width=5.5)
+    fig, (left, right) = new_axes(2)
     plot_potentials(ax=left)
     plot_hysteresis(ax=right)
     section.add(
@@ -36,8 +38,37 @@ def build(dataset: Dataset, ctx: Context, section: Section) -> None:
             f"±{CRITICAL_ALPHA:.3f}",
             "same",
             "exact saddle-node value of x' = -α + x - x³; the paper's figure is approximate",
+            from_data=False,
         )
     )
 
 
-STAGES = [Stage("model", "The decision model", "Section 1.2, Figure 2", build)]
+def build_task(dataset: Dataset, ctx: Context, section: Section) -> None:
+    """Figure 3's layout drawn from the geometry stored with the dataset."""
+    fig, places = task_layout_figure(dataset.geometry)
+    default = dataset.geometry == TaskGeometry()
+    section.add(
+        Text(
+            "The table seen from above in the table frame: x along the table from the "
+            "disc-appearance end, y from side A's edge to side B's. "
+            + (
+                "This dataset uses the default geometry; `papa_analysis.geometry.SOURCES` "
+                "says which numbers the paper states and which are assumed."
+                if default
+                else "This dataset stores its own geometry (datapackage.json), drawn here."
+            )
+        ),
+        Figure(
+            "fig3_task_layout",
+            fig,
+            "Appearance box, the five targets and both rest positions of this dataset "
+            "(cf. Figure 3).",
+        ),
+        Table("task_layout_places", places, "Centre of each place drawn (m).", "{:.3f}"),
+    )
+
+
+STAGES = [
+    Stage("task", "The task layout", "Section 2.1.2, Figure 3", build_task),
+    Stage("model", "The decision model", "Section 1.2, Figure 2", build),
+]

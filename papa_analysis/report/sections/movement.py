@@ -3,6 +3,8 @@ peak-speed summaries and the 14-subtask table with the distance-speed correlatio
 
 from __future__ import annotations
 
+import warnings
+
 import pandas as pd
 
 from papa_analysis.errors import NotIdentifiableError
@@ -18,6 +20,7 @@ from papa_analysis.kinematics import (
     subtask_table,
 )
 from papa_analysis.report.document import Comparison, Figure, Missing, Section, Table, Text
+from papa_analysis.report.figures import MIN_UNITS
 from papa_analysis.report.runner import Context, Stage
 from papa_analysis.report.sections._common import (
     ALPHA,
@@ -46,10 +49,12 @@ def build(dataset: Dataset, ctx: Context, section: Section) -> None:
     hist = trajectory_histogram(
         frames[frames["session_id"] == example], bins="figure5", geometry=dataset.geometry
     )
-    fig, (left, right) = new_axes(2, width=6.2)
+    fig, (left, right) = new_axes(2)
     plot_heatmap(hist, ax=left, geometry=dataset.geometry, title=f"pair {example}")
     group = group_profiles(profiles)
-    drawn = plot_speed_profile(group[group["subtask"] == "pickup-to-target"], ax=right)
+    drawn = plot_speed_profile(
+        meaningful_band(group[group["subtask"] == "pickup-to-target"]), ax=right
+    )
     peaks = peak_summary(profiles)
     table = subtask_table(profiles)
     corr = distance_speed_correlation(table)
@@ -121,13 +126,13 @@ def _movements_only(
     if moves.empty:
         raise NotIdentifiableError("no complete hand movement was found in the HHI frames")
     profiles = segment_profiles(frames, moves)
-    fig, (left, right) = new_axes(2, width=6.2)
+    fig, (left, right) = new_axes(2)
     example = hhi[0]
     hist = trajectory_histogram(
         frames[frames["session_id"] == example], bins="figure5", geometry=dataset.geometry
     )
     plot_heatmap(hist, ax=left, geometry=dataset.geometry, title=f"pair {example}")
-    drawn = plot_speed_profile(group_profiles(profiles), ax=right)
+    drawn = plot_speed_profile(meaningful_band(group_profiles(profiles)), ax=right)
     section.add(
         Missing("the subtask segments, the 14-subtask table and its correlation", why),
         Text(
@@ -144,6 +149,22 @@ def _movements_only(
         Table("speed_profile_movements", drawn, "The profile drawn, per normalised time."),
         Table("peak_speed_summary", peak_summary(profiles), "Peak speed and its relative time."),
     )
+
+
+def meaningful_band(group: pd.DataFrame) -> pd.DataFrame:
+    """The group profile with its band removed where fewer than :data:`MIN_UNITS`
+    participants give it, with a warning the report lists: a t interval over one or two
+    people spans the whole plot and means nothing."""
+    few = group["n_participants"] < MIN_UNITS
+    if few.any():
+        n = int(group.loc[few, "n_participants"].min())
+        warnings.warn(
+            f"speed-profile 95 % band over only {n} participant(s) (fewer than {MIN_UNITS}): "
+            "the band is not drawn and the mean profile describes these people only",
+            UserWarning,
+            stacklevel=2,
+        )
+    return group.assign(ci_low=group["ci_low"].mask(few), ci_high=group["ci_high"].mask(few))
 
 
 STAGES = [Stage("movement", "Movement (HHI)", "Section 2.2.2, Figure 5", build)]

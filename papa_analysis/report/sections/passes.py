@@ -2,17 +2,18 @@
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pandas as pd
 
 from papa_analysis.clustering import figure4_data, mean_pass_location, pass_location_clusters
 from papa_analysis.errors import NotIdentifiableError
-from papa_analysis.geometry import SIDES
-from papa_analysis.heatmaps.plot import draw_layout
 from papa_analysis.io.dataset import Dataset
 from papa_analysis.report.document import Comparison, Figure, Section, Table, Text
+from papa_analysis.report.figures import MIN_UNITS, gap_figure
 from papa_analysis.report.runner import Context, Stage
-from papa_analysis.report.sections._common import new_axes, sessions_of, verdict
+from papa_analysis.report.sections._common import sessions_of, verdict
 
 #: The paper's mean pass locations (section 2.2.1); its x origin is not stated.
 PAPER_CENTRES = {"A": (0.24, 0.62), "B": (0.33, 0.18)}
@@ -29,31 +30,13 @@ def build(dataset: Dataset, ctx: Context, section: Section) -> None:
     clusters = pass_location_clusters(
         trials, blocks=dataset.blocks, random_state=ctx.seed, jobs=ctx.jobs, progress=False
     )
-    fig4 = figure4_data(clusters.gaps)
-    fig, axes = new_axes(3, width=4.6)
-    for ax, side in zip(axes[:2], SIDES, strict=True):
-        rows = fig4[fig4["side"] == side]
-        ax.bar(rows["k"], rows["mean_gap"], yerr=rows["sd_gap"], color="0.55", capsize=4)
-        ax.set(
-            xlabel="number of clusters k",
-            ylabel="mean gap",
-            xticks=[1, 2, 3],
-            title=f"passes from side {side}",
+    fig, bars = gap_figure(figure4_data(clusters.gaps), clusters.centres, dataset.geometry)
+    if not bars["sd_drawn"].all():
+        warnings.warn(
+            f"gap SDs over fewer than {MIN_UNITS} pairs are not drawn in Figure 4",
+            UserWarning,
+            stacklevel=2,
         )
-    draw_layout(axes[2], dataset.geometry)
-    centres = clusters.centres
-    for side, marker in zip(SIDES, ("o", "s"), strict=True):
-        pts = centres[centres["side"] == side]
-        axes[2].scatter(
-            pts["x"],
-            pts["y"],
-            s=12 + 2 * pts["n"],
-            marker=marker,
-            alpha=0.7,
-            label=f"passes from {side}",
-        )
-    axes[2].legend(fontsize=7, loc="center")
-    axes[2].set_title("cluster centres (chosen k)")
     choice = clusters.choice
     decided = choice.dropna(subset=["k_globalmax"])
     share_k1 = float((decided["k_globalmax"] == 1).mean()) if len(decided) else np.nan
