@@ -89,6 +89,13 @@ def headless_chromium(width: int = 1280, height: int = 900) -> Iterator[WebDrive
     ------
     BrowserUnavailableError
         If Chromium or chromedriver is missing.
+
+    Examples
+    --------
+    >>> with headless_chromium(width=1280) as driver:  # doctest: +SKIP
+    ...     driver.get(Path("reports/default-study/index.html").resolve().as_uri())
+    ...     driver.execute_script("return document.documentElement.scrollWidth")
+    1280
     """
     browser, driver_path = find_browser()
     from selenium import webdriver  # deferred: only the browser commands need Selenium
@@ -132,6 +139,11 @@ def print_pdf(html_path: str | Path, pdf_path: str | Path) -> Path:
     ------
     BrowserUnavailableError
         If Chromium or chromedriver is missing.
+
+    Examples
+    --------
+    >>> print_pdf("reports/default-study/index.html", "report.pdf")  # doctest: +SKIP
+    PosixPath('report.pdf')
     """
     from selenium.webdriver.common.print_page_options import PrintOptions
 

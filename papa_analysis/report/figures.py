@@ -225,6 +225,17 @@ def condition_heatmaps(
     ------
     InputError
         If no condition of ``order`` has frames.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> frames = pd.DataFrame({"session_id": ["S1", "S1", "S2"], "point": "hand_A",
+    ...                        "x": [0.5, 0.6, 1.0], "y": [0.2, 0.3, 0.4]})
+    >>> sessions = pd.DataFrame({"session_id": ["S1", "S2"], "condition": ["HHI", "HHI"]})
+    >>> condition_heatmaps(frames, sessions, TaskGeometry(), ["HHI", "HAI-informed"])[1]
+      condition  n_sessions  n_samples
+    0       HHI           2          3
     """
     ids = sessions.set_index("session_id")["condition"].astype(str)
     condition = frames["session_id"].astype(str).map(ids)

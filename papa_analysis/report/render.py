@@ -22,9 +22,12 @@ from PIL import Image
 
 from papa_analysis.report.document import Code, Figure, Missing, Section, Table, Text
 
-#: Tables with more rows (and text blocks with more lines) than this are folded into
-#: ``<details>``, a table with its CSV linked.
+#: Tables with more rows as shown (and text blocks with more lines) than this are folded
+#: into ``<details>``, a table with its CSV linked.
 COLLAPSE_ROWS = 15
+#: Tables wider than this many columns and at most TRANSPOSE_ROWS long are shown transposed.
+TRANSPOSE_COLUMNS = 8
+TRANSPOSE_ROWS = 3
 #: Resolution of the embedded PNGs: sharp when shown up to 1.5x their drawn size.
 FIGURE_DPI = 150
 #: Matplotlib style of every report figure: 8-9 pt text stays at 70 % or more of the
@@ -53,9 +56,8 @@ nav ol{display:flex;flex-wrap:wrap;gap:.2em 1.4em;list-style:none;padding:0;marg
 font-size:.9em}
 .scroll{overflow-x:auto;max-width:100%}
 table{border-collapse:collapse;margin:.4em 0;font-size:.85em}
-td,th{border:1px solid #ccc;padding:.15em .45em;text-align:right;vertical-align:top}
-th{background:#f2f2f2}td:first-child,th:first-child{text-align:left}
-table.wrap td,table.wrap th{text-align:left;overflow-wrap:anywhere}
+td,th{border:1px solid #ccc;padding:.15em .45em;text-align:left;vertical-align:top}
+th{background:#f2f2f2}td.n{text-align:right;white-space:nowrap}
 figure{margin:1em 0}figure img{display:block;width:calc(1.2*var(--w));max-width:100%;height:auto}
 figcaption,.caption{color:#555;font-size:.88em}
 pre{background:#f7f7f7;padding:.6em;overflow-x:auto;font-size:.8em}
@@ -71,7 +73,7 @@ body{font-size:10pt}main{max-width:none;padding:0}
 h2{break-after:avoid;margin-top:1.2em}h3{break-after:avoid}
 figure,.missing{break-inside:avoid}figure img{width:var(--w)}
 .scroll{overflow:visible}table{font-size:8pt}
-td,th{overflow-wrap:anywhere}pre{white-space:pre-wrap;font-size:7.5pt}
+td{overflow-wrap:anywhere}td.n{white-space:normal}pre{white-space:pre-wrap;font-size:7.5pt}
 details:not([open])>*:not(summary){display:none}
 a{color:inherit;text-decoration:none}.print-hide{display:none}
 }
@@ -162,25 +164,49 @@ def _render_table(block: Table, out: Path) -> tuple[str, str]:
     csv = f"tables/{block.name}.csv"
     block.data.to_csv(out / csv, index=False)
     shown = _formatted(block.data, block.float_format)
-    classes = "data wrap" if len(shown.columns) > 6 else "data"
-    grid = (
-        shown.to_html(index=False, escape=True, na_rep="", classes=classes, border=0)
-        .replace("<td>same</td>", "<td class='same'>same</td>")
-        .replace("<td>differs</td>", "<td class='differs'>differs</td>")
-    )
+    grid, n = _html_table(block.data, shown)
     caption = html.escape(block.caption)
     link = f"<a href='{csv}'>{csv}</a>"
-    n = len(shown)
     if n > COLLAPSE_ROWS and block.fold:
         h = (
-            f"<details><summary>{caption} — {n} rows ({link})</summary>"
+            f"<details><summary>{caption} — {len(shown)} rows ({link})</summary>"
             f"<div class='scroll'>{grid}</div></details>"
         )
-        md = f"*{block.caption}* — {n} rows in [`{csv}`]({csv})"
+        md = f"*{block.caption}* — {len(shown)} rows in [`{csv}`]({csv})"
     else:
         h = f"<p class='caption'>{caption} ({link})</p><div class='scroll'>{grid}</div>"
         md = f"*{block.caption}* (`{csv}`)\n\n{_markdown_table(shown)}"
     return h, md
+
+
+def _html_table(data: pd.DataFrame, shown: pd.DataFrame) -> tuple[str, int]:
+    """The table's HTML and its number of rows as shown.
+
+    Numbers align right and headers may break after underscores; a wide table of a few
+    rows (an ANOVA line, a fit) is turned on its side, so it reads down the page instead of
+    running off it.
+    """
+    numeric = [pd.api.types.is_numeric_dtype(data[c].dtype) for c in data.columns]
+    if len(shown.columns) > TRANSPOSE_COLUMNS and len(shown) <= TRANSPOSE_ROWS:
+        header = ["column", *(str(i + 1) for i in range(len(shown)))]
+        body = [[str(c), *map(str, shown[c])] for c in shown.columns]
+        kinds = [[False, *([num] * len(shown))] for num in numeric]
+    else:
+        header = [str(c) for c in shown.columns]
+        body = [[str(v) for v in row] for row in shown.itertuples(index=False)]
+        kinds = [numeric] * len(body)
+    head = "".join(f"<th>{html.escape(h).replace('_', '_<wbr>')}</th>" for h in header)
+    rows = "".join(
+        "<tr>" + "".join(_cell(v, num) for v, num in zip(row, kind, strict=True)) + "</tr>"
+        for row, kind in zip(body, kinds, strict=True)
+    )
+    return f"<table><thead><tr>{head}</tr></thead><tbody>{rows}</tbody></table>", len(body)
+
+
+def _cell(value: str, numeric: bool) -> str:
+    css = "n" if numeric else value if value in ("same", "differs") else ""
+    attr = f" class='{css}'" if css else ""
+    return f"<td{attr}>{html.escape(value)}</td>"
 
 
 def _formatted(df: pd.DataFrame, float_format: str) -> pd.DataFrame:
@@ -204,4 +230,5 @@ def _markdown_table(df: pd.DataFrame) -> str:
 def _inline(text: str) -> str:
     escaped = html.escape(text)
     escaped = re.sub(r"`([^`]+)`", r"<code>\1</code>", escaped)
-    return re.sub(r"\*([^*]+)\*", r"<em>\1</em>", escaped)
+    # emphasis only where the stars hug words, so "x ** 2 * y" stays arithmetic
+    return re.sub(r"(?<![\w*])\*(?=[^\s*])([^*]+?)(?<=[^\s*])\*(?![\w*])", r"<em>\1</em>", escaped)

@@ -198,7 +198,10 @@ def _summary_section(
     if not rows:
         return section.add(Missing("the comparison with the paper", "no section produced one"))
     table = pd.DataFrame([c.__dict__ for c in rows], columns=list(Comparison.__dataclass_fields__))
-    section.add(Text(_headline(table, dataset)), Table("paper_vs_dataset", table, _TABLE_CAPTION, fold=False))
+    section.add(
+        Text(_headline(table, dataset)),
+        Table("paper_vs_dataset", table, _TABLE_CAPTION, fold=False),
+    )
     return section
 
 

@@ -39,9 +39,11 @@ def test_every_section_is_present(small_study, tmp_path):
     assert table["value"].notna().all()
     prov = json.loads((result.out / "provenance.json").read_text())
     assert prov["dataset_simulated"] is True
-    missing = [s.key for s in result.sections for b in s.blocks if type(b).__name__ == "Missing"]
-    # the small study has no questionnaire; everything else must be computed
+    missing = [s.key for s in result.sections[1:] for b in s.blocks if _is_missing(b)]
+    # the small study has no questionnaire; everything else must be computed, and the
+    # first screen says so
     assert missing == ["questionnaire"]
+    assert [b.what for b in result.sections[0].blocks if _is_missing(b)] == ["Exit questionnaire"]
 
 
 def test_dataset_without_hai_says_why(small_study, tmp_path):
@@ -132,11 +134,20 @@ def test_log_without_disc_reports_movements_and_says_why(tmp_path):
     # the only comparison left is about the model, so no headline claims agreement
     assert "No published result could be computed from this recorded dataset" in md
     assert "published results lead to the same conclusion" not in md
-    # two participants give no meaningful 95 % band: flagged, not drawn
-    messages = " ".join(result.warnings["message"])
-    assert "band over only 2 participant(s)" in messages
-    drawn = pd.read_csv(result.out / "tables" / "speed_profile_movements.csv")
-    assert drawn[["ci_low", "ci_high"]].isna().all().all()
     # every skipped part is in the warnings
     skipped = result.warnings[result.warnings["category"] == "not computed"]
     assert len(skipped) >= 3
+    drawn = pd.read_csv(result.out / "tables" / "speed_profile_movements.csv")
+    assert drawn[["ci_low", "ci_high"]].notna().all().all()  # 4 participants: a band
+    # one session, two participants: a 95 % band would mean nothing, so it is flagged
+    one = ds.with_tables(
+        sessions=ds.sessions[ds.sessions["session_id"] == "S01"],
+        blocks=ds.blocks[ds.blocks["session_id"] == "S01"],
+        trials=ds.trials[ds.trials["session_id"] == "S01"],
+        frames=ds.frames[ds.frames["session_id"] == "S01"],
+        participants=ds.participants[ds.participants["participant_id"].isin(["P01", "P02"])],
+    )
+    small = report_dataset(save_dataset(one, tmp_path / "one"), tmp_path / "r1", progress=False)
+    assert "band over only 2 participant(s)" in " ".join(small.warnings["message"])
+    drawn = pd.read_csv(small.out / "tables" / "speed_profile_movements.csv")
+    assert drawn[["ci_low", "ci_high"]].isna().all().all()
