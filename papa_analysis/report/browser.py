@@ -52,12 +52,8 @@ def find_browser() -> tuple[str, str]:
     >>> issubclass(BrowserUnavailableError, PapaError)  # what the CLI catches and explains
     True
     """
-    browser = os.environ.get("PAPA_CHROMIUM") or next(
-        (p for p in map(shutil.which, BROWSERS) if p), None
-    )
-    driver = os.environ.get("PAPA_CHROMEDRIVER") or next(
-        (p for p in map(shutil.which, DRIVERS) if p), None
-    )
+    browser = _executable(os.environ.get("PAPA_CHROMIUM"), BROWSERS)
+    driver = _executable(os.environ.get("PAPA_CHROMEDRIVER"), DRIVERS)
     missing = [n for n, p in (("Chromium", browser), ("chromedriver", driver)) if not p]
     if missing:
         raise BrowserUnavailableError(
@@ -68,6 +64,13 @@ def find_browser() -> tuple[str, str]:
             "browser and use its Print → Save as PDF."
         )
     return str(browser), str(driver)
+
+
+def _executable(override: str | None, names: tuple[str, ...]) -> str | None:
+    """The override when it is an executable, else the first of ``names`` on ``PATH``."""
+    if override:
+        return shutil.which(override)
+    return next((p for p in map(shutil.which, names) if p), None)
 
 
 @contextmanager

@@ -72,7 +72,7 @@ details{margin:.5em 0}summary{cursor:pointer;color:#333}
 body{font-size:10pt}main{max-width:none;padding:0}
 h2{break-after:avoid;margin-top:1.2em}h3{break-after:avoid}
 figure,.missing{break-inside:avoid}figure img{width:var(--w)}
-.scroll{overflow:visible}table{font-size:8pt}
+.scroll{overflow:visible}table{font-size:7.5pt}td,th{padding:.05em .35em}
 td{overflow-wrap:anywhere}td.n{white-space:normal}pre{white-space:pre-wrap;font-size:7.5pt}
 details:not([open])>*:not(summary){display:none}
 a{color:inherit;text-decoration:none}.print-hide{display:none}

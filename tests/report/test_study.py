@@ -81,6 +81,17 @@ def test_cli_report(small_study, tmp_path, capsys):
     assert (tmp_path / "cli" / "index.html").exists()
 
 
+def test_cli_pdf_without_a_browser_says_how_to_get_one(tmp_path, monkeypatch, capsys):
+    from tests.conftest import EXAMPLE
+
+    monkeypatch.setenv("PAPA_CHROMIUM", str(tmp_path / "no-such-chromium"))
+    args = ["report", str(EXAMPLE), "--out", str(tmp_path / "r"), "--jobs", "1", "--pdf"]
+    assert main(args) == 1
+    err = capsys.readouterr().err
+    assert "no PDF written" in err and "apt-get install chromium chromium-driver" in err
+    assert (tmp_path / "r" / "index.html").exists() and not (tmp_path / "r" / "report.pdf").exists()
+
+
 def test_default_study_cache_is_reused(tmp_path, monkeypatch):
     calls = []
 
