@@ -3,6 +3,8 @@ model's trial-by-trial validation and fitted parameters (section 3.1)."""
 
 from __future__ import annotations
 
+import warnings
+
 from papa_analysis.decisions import decision_tree_analysis, model_prediction, tree_figure
 from papa_analysis.decisions.analysis import PAPER_RESULTS
 from papa_analysis.errors import NotIdentifiableError
@@ -155,6 +157,8 @@ def build_model(dataset: Dataset, ctx: Context, section: Section) -> None:
         section.add(Table(f"fit_{fit.decision}", fit.table(), f"Fitted {fit.decision} parameters."))
         for message in fit.warnings:
             section.add(Text(f"Fit warning ({fit.decision}): {message}"))
+            # also in the report's warnings section, where every doubt is gathered
+            warnings.warn(f"fit ({fit.decision}): {message}", UserWarning, stacklevel=2)
 
 
 STAGES = [
