@@ -35,8 +35,8 @@ import pandas as pd
 
 from papa_analysis.decisions.model_prediction import holder_reach
 from papa_analysis.errors import InputError, NotIdentifiableError
-from papa_analysis.jit import njit_cached
 from papa_analysis.inputs import require_columns
+from papa_analysis.jit import njit_cached
 from papa_analysis.model.params import DecisionParams
 from papa_analysis.model.sequences import PASS, PICKUP, integrate_sequences, sequence_order
 

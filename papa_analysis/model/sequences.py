@@ -20,8 +20,8 @@ import numpy as np
 import pandas as pd
 
 from papa_analysis.errors import InputError
-from papa_analysis.jit import njit_cached
 from papa_analysis.inputs import check_integer, check_positive
+from papa_analysis.jit import njit_cached
 from papa_analysis.model.equations import decision_rate
 from papa_analysis.model.params import DecisionParams
 

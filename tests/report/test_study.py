@@ -5,27 +5,11 @@ from __future__ import annotations
 import json
 
 import pandas as pd
-import pytest
 
 from papa_analysis.cli import main
 from papa_analysis.io import save_dataset
 from papa_analysis.report.study import STAGES, ensure_default_study, report_dataset
 from papa_analysis.simulate import Protocol, StudyConfig, simulate_study
-
-
-@pytest.fixture(scope="module")
-def small_study(tmp_path_factory):
-    config = StudyConfig(protocol=Protocol(n_blocks=2, n_trials=40))
-    ds = simulate_study(
-        n_hhi=3,
-        n_deception=2,
-        n_informed=2,
-        random_state=5,
-        config=config,
-        jobs=1,
-        name="small-study",
-    )
-    return save_dataset(ds, tmp_path_factory.mktemp("data") / "small-study")
 
 
 def test_every_section_is_present(small_study, tmp_path):
@@ -35,13 +19,18 @@ def test_every_section_is_present(small_study, tmp_path):
     md = (result.out / "report.md").read_text()
     for stage in STAGES:
         assert f"## {stage.title}" in md, stage.title
-    assert "## Paper vs this dataset" in md and "## Warnings from the analyses" in md
+    assert "## At a glance: this dataset and the paper" in md
+    assert "## Warnings from the analyses" in md
     assert "SIMULATED data" in md
     # the report's one seed: printed, recorded, and the same one every stage was given
     assert "Every random step of the analyses uses seed 1." in md
     assert json.loads((result.out / "provenance.json").read_text())["seed"] == 1
     for fig in (
+        "fig3_task_layout",
         "fig2_potentials_hysteresis",
+        "tree_pickup",
+        "fig7_division_of_labour",
+        "emd_by_group",
         "fig4_gap_values",
         "fig5_heatmap_and_profile",
         "fig7_pass_percentages",
@@ -55,9 +44,11 @@ def test_every_section_is_present(small_study, tmp_path):
     assert table["value"].notna().all()
     prov = json.loads((result.out / "provenance.json").read_text())
     assert prov["dataset_simulated"] is True
-    missing = [s.key for s in result.sections for b in s.blocks if type(b).__name__ == "Missing"]
-    # the small study has no questionnaire; everything else must be computed
+    missing = [s.key for s in result.sections[1:] for b in s.blocks if _is_missing(b)]
+    # the small study has no questionnaire; everything else must be computed, and the
+    # first screen says so
     assert missing == ["questionnaire"]
+    assert [b.what for b in result.sections[0].blocks if _is_missing(b)] == ["Exit questionnaire"]
 
 
 def test_dataset_without_hai_says_why(small_study, tmp_path):
@@ -75,14 +66,35 @@ def test_dataset_without_hai_says_why(small_study, tmp_path):
     )
     path = save_dataset(sub, tmp_path / "hhi-only")
     result = report_dataset(path, tmp_path / "r", progress=False, jobs=1)
-    md = (result.out / "report.md").read_text()
-    assert md.count("the dataset has no HAI sessions") == 3
+    missing = {s.key: b.why for s in result.sections[1:] for b in s.blocks if _is_missing(b)}
+    assert set(missing) == {"division", "pass-percentages", "questionnaire"}
+    assert "the dataset has no HAI sessions" in missing["division"]
+    # heat maps and same-side EMDs need no second condition
+    for fig in ("fig8_heatmaps_by_condition", "emd_by_group", "fig5_heatmap_and_profile"):
+        assert (result.out / "figures" / f"{fig}.png").exists(), fig
+    skipped = result.warnings[result.warnings["category"] == "not computed"]
+    assert set(skipped["stage"]) == set(missing)
+
+
+def _is_missing(block):
+    return type(block).__name__ == "Missing"
 
 
 def test_cli_report(small_study, tmp_path, capsys):
     assert main(["report", str(small_study), "--out", str(tmp_path / "cli"), "--jobs", "1"]) == 0
     assert "report written to" in capsys.readouterr().out
     assert (tmp_path / "cli" / "index.html").exists()
+
+
+def test_cli_pdf_without_a_browser_says_how_to_get_one(tmp_path, monkeypatch, capsys):
+    from tests.conftest import EXAMPLE
+
+    monkeypatch.setenv("PAPA_CHROMIUM", str(tmp_path / "no-such-chromium"))
+    args = ["report", str(EXAMPLE), "--out", str(tmp_path / "r"), "--jobs", "1", "--pdf"]
+    assert main(args) == 1
+    err = capsys.readouterr().err
+    assert "no PDF written" in err and "apt-get install chromium chromium-driver" in err
+    assert (tmp_path / "r" / "index.html").exists() and not (tmp_path / "r" / "report.pdf").exists()
 
 
 def test_default_study_cache_is_reused(tmp_path, monkeypatch):
@@ -133,4 +145,25 @@ def test_log_without_disc_reports_movements_and_says_why(tmp_path):
     md = (result.out / "report.md").read_text()
     assert md.count("no 'disc' point") >= 3
     assert re.search(r"Instead, \d+ hand movements segmented from speed alone", md)
-    assert (result.out / "figures" / "fig5_heatmap_and_profile.png").exists()
+    for fig in ("fig5_heatmap_and_profile", "fig8_heatmaps_by_condition", "emd_by_group"):
+        assert (result.out / "figures" / f"{fig}.png").exists(), fig
+    # the only comparison left is about the model, so no headline claims agreement
+    assert "No published result could be computed from this recorded dataset" in md
+    assert "published results lead to the same conclusion" not in md
+    # every skipped part is in the warnings
+    skipped = result.warnings[result.warnings["category"] == "not computed"]
+    assert len(skipped) >= 3
+    drawn = pd.read_csv(result.out / "tables" / "speed_profile_movements.csv")
+    assert drawn[["ci_low", "ci_high"]].notna().all().all()  # 4 participants: a band
+    # one session, two participants: a 95 % band would mean nothing, so it is flagged
+    one = ds.with_tables(
+        sessions=ds.sessions[ds.sessions["session_id"] == "S01"],
+        blocks=ds.blocks[ds.blocks["session_id"] == "S01"],
+        trials=ds.trials[ds.trials["session_id"] == "S01"],
+        frames=ds.frames[ds.frames["session_id"] == "S01"],
+        participants=ds.participants[ds.participants["participant_id"].isin(["P01", "P02"])],
+    )
+    small = report_dataset(save_dataset(one, tmp_path / "one"), tmp_path / "r1", progress=False)
+    assert "band over only 2 participant(s)" in " ".join(small.warnings["message"])
+    drawn = pd.read_csv(small.out / "tables" / "speed_profile_movements.csv")
+    assert drawn[["ci_low", "ci_high"]].isna().all().all()

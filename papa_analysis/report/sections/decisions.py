@@ -3,9 +3,9 @@ model's trial-by-trial validation and fitted parameters (section 3.1)."""
 
 from __future__ import annotations
 
-import matplotlib.pyplot as plt
+import warnings
 
-from papa_analysis.decisions import decision_tree_analysis, model_prediction, plot_tree
+from papa_analysis.decisions import decision_tree_analysis, model_prediction, tree_figure
 from papa_analysis.decisions.analysis import paper_tree
 from papa_analysis.errors import NotIdentifiableError
 from papa_analysis.fit import fit_pass, fit_pickup
@@ -59,10 +59,16 @@ def build_trees(dataset: Dataset, ctx: Context, section: Section) -> None:
             Code(result.tree_text or "(a single leaf)"),
         )
         if result.tree is not None:
-            width = max(9.0, 2.4 * result.tree.n_leaves_)  # room for sibling edge labels
-            fig, ax = plt.subplots(figsize=(width, 3.6), layout="constrained")
-            plot_tree(result.tree, ax=ax)
-            section.add(Figure(f"tree_{decision}", fig, f"The final {decision} tree."))
+            fig = tree_figure(result.tree).ax.figure
+            section.add(
+                Figure(
+                    f"tree_{decision}",
+                    fig,
+                    f"The final {decision} tree, {result.tree.n_leaves_} leaves: each row a "
+                    "node, its branch test then its own test, or at a leaf the class and "
+                    "(weight/errors) as Weka prints them.",
+                )
+            )
         section.add(
             Table(f"tree_{decision}_summary", result.summary, "Ours beside the paper's."),
             Table(f"tree_{decision}_attributes", result.attributes, "Final attributes."),
@@ -154,6 +160,8 @@ def build_model(dataset: Dataset, ctx: Context, section: Section) -> None:
         section.add(Table(f"fit_{fit.decision}", fit.table(), f"Fitted {fit.decision} parameters."))
         for message in fit.warnings:
             section.add(Text(f"Fit warning ({fit.decision}): {message}"))
+            # also in the report's warnings section, where every doubt is gathered
+            warnings.warn(f"fit ({fit.decision}): {message}", UserWarning, stacklevel=2)
 
 
 STAGES = [
