@@ -43,6 +43,7 @@ class FieldSpec:
     minimum: float | None = None
     maximum: float | None = None
     pattern: str | None = None
+    max_length: int | None = None
     role: str | None = None
 
 
@@ -121,6 +122,7 @@ def table_schema(name: str) -> TableSchema:
                 minimum=c.get("minimum"),
                 maximum=c.get("maximum"),
                 pattern=c.get("pattern"),
+                max_length=c.get("maxLength"),
                 role=f.get("role"),
             )
         )

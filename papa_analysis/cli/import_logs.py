@@ -8,6 +8,7 @@ from papa_analysis.cli._common import add_command
 from papa_analysis.errors import InputError
 from papa_analysis.importers import import_bids, import_wide
 from papa_analysis.io import save_dataset
+from papa_analysis.io.save import check_target
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -29,19 +30,21 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     parser.add_argument("--out", required=True, metavar="DIR", help="dataset folder to write")
     parser.add_argument("--format", choices=["parquet", "csv"], default="parquet")
-    parser.add_argument("--overwrite", action="store_true", help="replace an existing --out")
+    parser.add_argument(
+        "--overwrite",
+        action="store_true",
+        help="replace an existing dataset at --out (any other folder is refused)",
+    )
     parser.add_argument("files", nargs="+", metavar="FILES", help="log files (or BIDS folder)")
     parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Import, validate and save; print what was written."""
-    if args.bids:
-        if len(args.files) != 1:
-            raise InputError(f"--bids takes one BIDS folder, got {len(args.files)} paths")
-        dataset = import_bids(args.files[0])
-    else:
-        dataset = import_wide(args.files, args.mapping)
+    if args.bids and len(args.files) != 1:
+        raise InputError(f"--bids takes one BIDS folder, got {len(args.files)} paths")
+    check_target(args.out, overwrite=args.overwrite, flag="--overwrite")
+    dataset = import_bids(args.files[0]) if args.bids else import_wide(args.files, args.mapping)
     out = save_dataset(dataset, args.out, format=args.format, overwrite=args.overwrite)
     print(
         f"imported {len(args.files)} file(s): {len(dataset.sessions)} session(s), "

@@ -5,8 +5,7 @@ from __future__ import annotations
 import argparse
 
 from papa_analysis.cli._common import add_command
-from papa_analysis.io import load_dataset
-from papa_analysis.io.summary import summarize
+from papa_analysis.io.summary import summarize_folder
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -18,10 +17,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "papa info tests/data/example-dataset",
     )
     parser.add_argument("path", help="dataset folder (holding datapackage.json)")
+    parser.add_argument("--fast", action="store_true", help="skip the SHA-256 of each file")
     parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    """Load (which validates) and print the summary."""
-    print(summarize(load_dataset(args.path)).to_text())
+    """Validate session by session (bounded memory) and print the summary."""
+    print(summarize_folder(args.path, fast=args.fast).to_text())
     return 0

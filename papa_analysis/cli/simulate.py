@@ -5,11 +5,10 @@ from __future__ import annotations
 import argparse
 import time
 from dataclasses import replace
-from pathlib import Path
 
 from papa_analysis.cli._common import add_command
-from papa_analysis.errors import InputError
 from papa_analysis.io import save_dataset
+from papa_analysis.io.save import check_target
 from papa_analysis.simulate import StudyConfig, simulate_study
 
 
@@ -59,14 +58,17 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--format", choices=("parquet", "csv"), default="parquet", help="table file format"
     )
     parser.add_argument("--name", default="simulated-study", help="dataset name")
-    parser.add_argument("--overwrite", action="store_true", help="replace an existing --out folder")
+    parser.add_argument(
+        "--overwrite",
+        action="store_true",
+        help="replace an existing dataset at --out (any other folder is refused)",
+    )
     parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Simulate, save, and print a one-line summary; 0 on success."""
-    if Path(args.out).exists() and not args.overwrite:
-        raise InputError(f"--out {args.out} already exists (pass --overwrite to replace it)")
+    check_target(args.out, overwrite=args.overwrite, flag="--overwrite")
     base = StudyConfig()
     protocol = replace(
         base.protocol, n_blocks=args.blocks, n_trials=args.trials, practice=args.practice

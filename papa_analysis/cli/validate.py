@@ -6,6 +6,7 @@ import argparse
 
 from papa_analysis.cli._common import add_command
 from papa_analysis.io import validate_dataset
+from papa_analysis.io.plausibility import PLAUSIBILITY_CHECKS
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -13,16 +14,31 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser = add_command(
         subparsers,
         "validate",
-        "Check a dataset folder against data_schema/ and print every problem found.",
+        "Check a dataset folder against data_schema/ and print every problem found (frames are "
+        "read one session at a time, so memory stays small).",
         "papa validate reports/default-study/data",
     )
     parser.add_argument("path", help="dataset folder (holding datapackage.json)")
+    parser.add_argument(
+        "--fast",
+        action="store_true",
+        help="skip the SHA-256 of each file (sizes and row counts are still checked)",
+    )
+    parser.add_argument(
+        "--silence",
+        action="append",
+        default=[],
+        choices=sorted(PLAUSIBILITY_CHECKS),
+        metavar="CHECK",
+        help="leave out one kind of plausibility warning (repeatable): "
+        + "; ".join(f"{k}: {v}" for k, v in PLAUSIBILITY_CHECKS.items()),
+    )
     parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Print the problems; 0 when there are no errors (warnings allowed), else 1."""
-    problems = validate_dataset(args.path)
+    problems = validate_dataset(args.path, fast=args.fast, silence=args.silence)
     for problem in problems:
         print(problem)
     n_errors = sum(p.severity == "error" for p in problems)

@@ -13,7 +13,7 @@ from __future__ import annotations
 import difflib
 import re
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pandas as pd
@@ -29,6 +29,13 @@ CATEGORICAL_TABLES = frozenset({"frames"})
 #: How far (m) outside the table top a tracked position may plausibly be (hands above the
 #: edge, a disc dropped at the rim); beyond it a unit mistake is more likely than a real pose.
 POSITION_MARGIN_M = 0.5
+#: Heights (m, relative to the table top) a tracked point can take: from the floor below a
+#: table to above a tall actor's raised hand.
+HEIGHT_RANGE_M = (-1.5, 3.0)
+#: A gap between consecutive samples longer than this many typical intervals (and at least
+#: ``JUMP_MIN_S``) is a time jump: loggers mark drop-outs with missing positions, not gaps.
+JUMP_FACTOR = 100
+JUMP_MIN_S = 5.0
 
 
 @dataclass(frozen=True)
@@ -115,13 +122,18 @@ def check_columns(df: pd.DataFrame, schema: TableSchema, file: str) -> list[Prob
 
 
 def coerce_table(
-    df: pd.DataFrame, schema: TableSchema, file: str
+    df: pd.DataFrame, schema: TableSchema, file: str, *, stored_types: bool = False
 ) -> tuple[pd.DataFrame, list[Problem]]:
     """Convert ``df``'s schema columns to their types and check per-value constraints.
 
     Returns the converted table (unknown columns kept as they are) and the problems found.
     Missing optional columns are added, all missing, so every table has every schema column.
+    Rows are taken by position: whatever index ``df`` carries (a pandas index stored in a
+    Parquet file after filtering rows) is never aligned on. With ``stored_types`` (a typed
+    file such as Parquet), a number or boolean column stored as text is an error rather than
+    parsed, since a writer that stored it so has mixed up its columns.
     """
+    df = df.reset_index(drop=True)
     problems = check_columns(df, schema, file)
     out = {}
     n = len(df)
@@ -131,7 +143,7 @@ def coerce_table(
                 continue
             out[spec.name] = _empty_column(spec, n, schema.name)
             continue
-        column, type_problem = _coerce(df[spec.name], spec, schema, file)
+        column, type_problem = _coerce(df[spec.name], spec, schema, file, stored_types)
         if type_problem is not None:
             problems.append(type_problem)
         problems.extend(_value_problems(column, spec, schema, file))
@@ -154,11 +166,19 @@ def _is_missing_text(raw: pd.Series, missing: Sequence[str]) -> np.ndarray:
 
 
 def _coerce(
-    raw: pd.Series, spec: FieldSpec, schema: TableSchema, file: str
+    raw: pd.Series, spec: FieldSpec, schema: TableSchema, file: str, stored_types: bool
 ) -> tuple[pd.Series, Problem | None]:
     """One column to its schema type; the problem lists values that are not of the type."""
     textual = raw.dtype == object or isinstance(raw.dtype, pd.StringDtype | pd.CategoricalDtype)
     kind = spec.type
+    if stored_types and textual and kind != "string" and raw.notna().any():
+        return raw, Problem(
+            schema.name,
+            file,
+            f"stored as text in the file; expected a column of type {kind} (the writer "
+            "converted the values to strings: store them with their own type)",
+            spec.name,
+        )
     if kind == "string":
         if not textual and len(raw) and not raw.isna().all():
             return raw, Problem(
@@ -252,6 +272,18 @@ def _value_problems(
                     f"expected {what}",
                 )
             )
+    if spec.max_length is not None:
+        long = _too_long(values, spec.max_length)
+        problems.append(
+            row_problem(
+                schema.name,
+                file,
+                spec.name,
+                long,
+                values.to_numpy(),
+                f"expected at most {spec.max_length} characters (ids name files on disk)",
+            )
+        )
     if spec.type in ("number", "integer"):
         arr = values.to_numpy(dtype="float64", na_value=np.nan)
         if spec.type == "number":
@@ -284,6 +316,14 @@ def _value_problems(
                 )
             )
     return [p for p in problems if p is not None]
+
+
+def _too_long(values: pd.Series, limit: int) -> np.ndarray:
+    """Rows whose text is longer than ``limit``; categoricals are judged once per category."""
+    if isinstance(values.dtype, pd.CategoricalDtype):
+        long = [c for c in values.cat.categories if len(str(c)) > limit]
+        return values.isin(long).to_numpy()
+    return (values.astype("string").str.len() > limit).fillna(False).to_numpy(dtype=bool)
 
 
 def _allowed_mask(values: pd.Series, spec: FieldSpec) -> np.ndarray | None:
@@ -380,7 +420,8 @@ def _dangling(
 
 
 def check_frames(frames: pd.DataFrame, geometry: TaskGeometry, origin: Origin) -> list[Problem]:
-    """Time strictly increasing per trial and point; positions plausibly in metres."""
+    """Time strictly increasing per trial and point, without isolated jumps; positions
+    plausibly in metres."""
     problems: list[Problem | None] = []
     keys = ["session_id", "block", "trial", "point"]
     if not {*keys, "time"} <= set(frames.columns) or frames.empty:
@@ -404,23 +445,77 @@ def check_frames(frames: pd.DataFrame, geometry: TaskGeometry, origin: Origin) -
             time,
         )
     )
-    for axis, size in (("x", geometry.table_length_m), ("y", geometry.table_width_m)):
+    problems.append(_time_jumps(t, same, order, origin, time))
+    bounds = (
+        ("x", -POSITION_MARGIN_M, geometry.table_length_m + POSITION_MARGIN_M),
+        ("y", -POSITION_MARGIN_M, geometry.table_width_m + POSITION_MARGIN_M),
+        ("z", *HEIGHT_RANGE_M),
+    )
+    for axis, low, high in bounds:
         if axis not in frames.columns:
             continue
         v = frames[axis].to_numpy(dtype="float64", na_value=np.nan)
-        outside = (v < -POSITION_MARGIN_M) | (v > size + POSITION_MARGIN_M)
+        outside = (v < low) | (v > high)
         if outside.any():
+            where = "far from the table top" if axis == "z" else "far outside the table"
             problems.append(
                 origin.locate(
                     "frames",
                     axis,
                     outside,
-                    f"position far outside the table (expected metres within "
-                    f"{-POSITION_MARGIN_M} to {size + POSITION_MARGIN_M}){_unit_hint(v, size)}",
+                    f"position {where} (expected metres within {low} to {high})"
+                    f"{_unit_hint(v, high)}",
                     v,
                 )
             )
     return [p for p in problems if p is not None]
+
+
+def _time_jumps(
+    t: np.ndarray, same: np.ndarray, order: np.ndarray, origin: Origin, time: np.ndarray
+) -> Problem | None:
+    """One gap between consecutive samples far longer than the file's typical interval."""
+    dt = np.full(len(t), np.nan)
+    dt[1:] = t[1:] - t[:-1]
+    dt[~same] = np.nan
+    positive = dt[np.isfinite(dt) & (dt > 0)]
+    if positive.size == 0:
+        return None
+    limit = max(JUMP_FACTOR * float(np.median(positive)), JUMP_MIN_S)
+    jump_sorted = np.isfinite(dt) & (dt > limit)
+    if not jump_sorted.any():
+        return None
+    jump = np.zeros(len(t), dtype=bool)
+    jump[order[jump_sorted]] = True
+    found = origin.locate(
+        "frames",
+        "time",
+        jump,
+        f"time jumps by {float(np.nanmax(dt[jump_sorted])):.4g} s from the previous sample of its "
+        f"trial and point (typical interval {float(np.median(positive)):.3g} s): a stray time "
+        "stamp?",
+        time,
+    )
+    return None if found is None else replace(found, severity="warning", check="time-jump")
+
+
+def trial_spans(frames: pd.DataFrame) -> pd.DataFrame:
+    """``session_id, block, trial, t_min, t_max, rows``: each trial's frame time range."""
+    spans = frames.groupby(["session_id", "block", "trial"], observed=True, sort=False)["time"]
+    out = spans.agg(t_min="min", t_max="max", rows="size").reset_index()
+    out["session_id"] = out["session_id"].astype(str)
+    return out
+
+
+def sample_intervals(frames: pd.DataFrame) -> np.ndarray:
+    """Intervals (s, float32) between consecutive samples of each trial and point."""
+    if frames.empty:
+        return np.zeros(0, dtype=np.float32)
+    group = _group_codes(frames, ["session_id", "block", "trial", "point"])
+    order = np.argsort(group, kind="stable")
+    g = group[order]
+    t = frames["time"].to_numpy(dtype="float64", na_value=np.nan)[order]
+    return np.diff(t)[g[1:] == g[:-1]].astype(np.float32)
 
 
 def _group_codes(df: pd.DataFrame, keys: list[str]) -> np.ndarray:

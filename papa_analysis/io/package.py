@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import glob
 import json
 import re
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -13,6 +15,7 @@ import jsonschema
 from papa_analysis.errors import InputError
 from papa_analysis.geometry import TaskGeometry
 from papa_analysis.io.dataset import DatasetMeta
+from papa_analysis.io.integrity import FileRecord
 from papa_analysis.io.problems import Problem
 from papa_analysis.schema import OPTIONAL_TABLES, TABLES, dataset_profile, schema_version
 
@@ -23,11 +26,12 @@ PARTITION_RE = re.compile(r"session_id=([^/\\]+)\.(parquet|csv)$")
 
 @dataclass(frozen=True)
 class Resource:
-    """One table of a dataset: its files and their format."""
+    """One table of a dataset: its files, their format and what was recorded about each."""
 
     name: str
     paths: tuple[str, ...]
     format: str
+    records: Mapping[str, FileRecord] = field(default_factory=dict)
 
     def session_of(self, rel: str) -> str | None:
         """The session a partition file holds, from its name (``None`` if not partitioned)."""
@@ -47,7 +51,14 @@ def read_descriptor(folder: Path) -> tuple[Descriptor | None, list[Problem]]:
     """Parse and check ``folder/datapackage.json``; ``None`` when it cannot be used."""
     path = folder / DESCRIPTOR
     if not folder.is_dir():
-        return None, [Problem("datapackage", str(folder), "dataset folder does not exist")]
+        left = sorted(folder.parent.glob(f".{glob.escape(folder.name)}.papa-old-*"))
+        hint = (
+            f" (an interrupted save left the previous dataset at {left[-1]}; saving to "
+            f"{folder} again puts it back first)"
+            if left
+            else ""
+        )
+        return None, [Problem("datapackage", str(folder), f"dataset folder does not exist{hint}")]
     if not path.is_file():
         return None, [
             Problem(
@@ -70,7 +81,7 @@ def read_descriptor(folder: Path) -> tuple[Descriptor | None, list[Problem]]:
         for err in sorted(validator.iter_errors(raw), key=lambda e: list(e.absolute_path))
     ]
     if problems:
-        return None, problems
+        return None, explain_profile_problems(raw, problems)
     papa = raw["papa"]
     if papa["schema_version"].split(".")[0] != schema_version().split(".")[0]:
         return None, [
@@ -109,12 +120,9 @@ def read_descriptor(folder: Path) -> tuple[Descriptor | None, list[Problem]]:
                         f"table {name!r}: path {rel!r} must stay inside the folder",
                     )
                 )
-        resources[name] = Resource(name, paths, res["format"])
-    for name in TABLES:
-        if name not in resources and name not in OPTIONAL_TABLES:
-            problems.append(
-                Problem(name, DESCRIPTOR, "required table is not listed in datapackage.json")
-            )
+        records = {f["path"]: FileRecord.from_json(f) for f in res.get("papa_files", [])}
+        resources[name] = Resource(name, paths, res["format"], records)
+    problems += _missing_tables(raw)
     return (None if problems else Descriptor(meta, resources)), problems
 
 
@@ -125,14 +133,50 @@ def descriptor_json(
     return {
         "name": meta.name,
         "profile": "papa-dataset",
-        "resources": [
-            {
-                "name": r.name,
-                "path": list(r.paths) if len(r.paths) > 1 or r.name == "frames" else r.paths[0],
-                "format": r.format,
-                "schema": schemas[r.name],
-            }
-            for r in resources.values()
-        ],
+        "resources": [_resource_json(r, schemas[r.name]) for r in resources.values()],
         "papa": meta.to_dict(),
     }
+
+
+def _resource_json(resource: Resource, schema: dict[str, Any]) -> dict[str, Any]:
+    one_file = len(resource.paths) == 1 and resource.name != "frames"
+    out: dict[str, Any] = {
+        "name": resource.name,
+        "path": resource.paths[0] if one_file else list(resource.paths),
+        "format": resource.format,
+    }
+    records = [resource.records[rel] for rel in resource.paths if rel in resource.records]
+    if one_file and records:
+        # Frictionless's own properties, for other tools; they cover single-file resources
+        out["bytes"], out["hash"] = records[0].bytes, records[0].hash
+    if records:
+        out["papa_files"] = [
+            resource.records[rel].to_json(rel) for rel in resource.paths if rel in resource.records
+        ]
+    out["schema"] = schema
+    return out
+
+
+def explain_profile_problems(raw: Any, problems: list[Problem]) -> list[Problem]:
+    """Say which tables are missing rather than quoting the profile's ``minItems`` failure.
+
+    A descriptor without a required table fails the profile's length rule for ``resources``
+    with a dump of the whole array; the table's name is what a user needs.
+    """
+    missing = _missing_tables(raw)
+    if not missing:
+        return problems
+    kept = [p for p in problems if not p.message.startswith("at resources: ")]
+    return missing + kept
+
+
+def _missing_tables(raw: Any) -> list[Problem]:
+    resources = raw.get("resources") if isinstance(raw, dict) else None
+    if not isinstance(resources, list):
+        return []
+    listed = {r.get("name") for r in resources if isinstance(r, dict)}
+    return [
+        Problem(name, DESCRIPTOR, f"table {name!r} is missing from datapackage.json")
+        for name in TABLES
+        if name not in listed and name not in OPTIONAL_TABLES
+    ]

@@ -36,6 +36,9 @@ class Problem:
         ``repr`` of the first offending value.
     severity : {"error", "warning"}
         Errors make a dataset invalid; warnings are reported and the data kept.
+    check : str or None
+        Name of the plausibility check that raised a warning (``time-jump``, ...), which
+        ``validate_dataset(silence=...)`` and ``papa validate --silence`` accept.
     """
 
     table: str
@@ -46,6 +49,7 @@ class Problem:
     n_rows: int = 0
     value: str | None = None
     severity: Literal["error", "warning"] = "error"
+    check: str | None = None
 
     def __str__(self) -> str:
         where = f"{self.file or '<memory>'} [{self.table}]"

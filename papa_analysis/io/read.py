@@ -62,7 +62,13 @@ def _read_parquet(
         return None, [
             Problem(table, rel, f"cannot read the Parquet file (truncated or not Parquet?): {exc}")
         ]
-    return arrow.to_pandas(), []
+    df = arrow.to_pandas()
+    # pandas stores a filtered frame's index; rows are read by position, never aligned on it.
+    # A named index (``set_index("session_id")``) is a column the writer moved aside.
+    named = [n for n in df.index.names if n is not None and n not in df.columns]
+    if named:
+        df = df.reset_index(level=named)
+    return df.reset_index(drop=True), []
 
 
 def _read_csv(

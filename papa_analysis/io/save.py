@@ -1,11 +1,19 @@
-"""Write a dataset folder: validated first, written to a temporary folder, then moved."""
+"""Write a dataset folder: validated first, written beside the target, then swapped in.
+
+Replacing a dataset never passes through a moment without one: the new folder is written in
+full under a hidden name, the old one is renamed aside, the new one renamed in, and only then
+is the old one deleted (see :func:`save_dataset`).
+"""
 
 from __future__ import annotations
 
+import glob
 import json
+import os
 import re
 import shutil
 import tempfile
+import uuid
 from pathlib import Path
 from typing import Literal
 
@@ -15,7 +23,8 @@ import pyarrow.parquet as pq
 
 from papa_analysis.errors import InputError
 from papa_analysis.io.dataset import Dataset
-from papa_analysis.io.load import validate_tables
+from papa_analysis.io.integrity import FileRecord
+from papa_analysis.io.load import typed_tables
 from papa_analysis.io.package import DESCRIPTOR, Resource, descriptor_json
 from papa_analysis.io.problems import DatasetError
 from papa_analysis.schema import table_schema
@@ -23,6 +32,8 @@ from papa_analysis.schema import table_schema
 NAME_RE = re.compile(r"^[a-z0-9][a-z0-9._-]*$")
 #: Stored order of frames: the order the time checks and the per-trial analyses read them in.
 FRAME_ORDER = ["block", "trial", "point", "time"]
+#: Name tags of the hidden folders beside the target while a save swaps datasets.
+NEW_TAG, OLD_TAG = ".papa-new-", ".papa-old-"
 
 
 def save_dataset(
@@ -35,9 +46,14 @@ def save_dataset(
     """Write ``dataset`` as a dataset folder (``datapackage.json`` plus one file per table).
 
     The tables are validated first; an invalid dataset is not written. Output goes to a
-    temporary folder beside ``path`` and is moved into place only when complete, so a failure
-    never leaves a partial dataset. Frames are partitioned by session
+    hidden folder beside ``path`` (``.<name>.papa-new-*``); when it is complete, an existing
+    dataset at ``path`` is renamed aside (``.<name>.papa-old-*``), the new one renamed in, and
+    the old one deleted. A crash at any step leaves the old or the new dataset whole, and the
+    next save of ``path`` removes the hidden leftovers (restoring the old dataset if the crash
+    came between the two renames). Frames are partitioned by session
     (``frames/session_id=<id>.parquet``) and stored sorted by block, trial, point and time.
+    ``datapackage.json`` records each file's row count, size and SHA-256, which validation
+    checks.
 
     Parameters
     ----------
@@ -48,7 +64,9 @@ def save_dataset(
     format : {"parquet", "csv"}
         File format of the tables.
     overwrite : bool
-        Replace an existing folder at ``path``.
+        Replace an existing dataset at ``path``. A folder that holds anything else (no
+        ``datapackage.json`` of a papa-analysis dataset, or files it does not list) is never
+        replaced.
 
     Returns
     -------
@@ -60,7 +78,8 @@ def save_dataset(
     DatasetError
         If the tables do not satisfy the schema.
     InputError
-        If ``path`` exists and ``overwrite`` is false, or the name or format is not valid.
+        If ``path`` exists and ``overwrite`` is false, ``path`` is not a dataset, or the name
+        or format is not valid.
 
     Examples
     --------
@@ -73,56 +92,182 @@ def save_dataset(
     """
     if format not in ("parquet", "csv"):
         raise InputError(f"save_dataset: format must be 'parquet' or 'csv', got {format!r}")
+    if not isinstance(dataset, Dataset):
+        raise InputError(f"save_dataset: expected a Dataset, got {type(dataset).__name__}")
     if not NAME_RE.match(dataset.meta.name):
         raise InputError(
             f"save_dataset: dataset name {dataset.meta.name!r} must be lower case "
             "letters, digits, '.', '_' or '-', starting with a letter or digit"
         )
-    target = Path(path)
-    if target.exists() and not overwrite:
-        raise InputError(
-            f"save_dataset: {target} already exists (pass overwrite=True to replace it)"
-        )
-    problems = validate_tables(dataset)
+    target = check_target(path, overwrite=overwrite)
+    typed, problems = typed_tables(dataset)
     if any(p.severity == "error" for p in problems):
         raise DatasetError(f"{dataset.meta.name} (in memory)", problems)
     target.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=target.parent))
+    tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}{NEW_TAG}", dir=target.parent))
     try:
-        resources = _write_tables(dataset, tmp, format)
+        resources = _write_tables(typed, tmp, format)
         schemas = {name: table_schema(name).to_json() for name in resources}
+        # the descriptor is written last: a folder that has one holds every table file
         (tmp / DESCRIPTOR).write_text(
             json.dumps(descriptor_json(dataset.meta, resources, schemas), indent=2) + "\n",
             encoding="utf-8",
         )
-        if target.exists():
-            shutil.rmtree(target)
-        tmp.rename(target)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
+    _swap_in(tmp, target)
     return target
 
 
-def _write_tables(dataset: Dataset, folder: Path, fmt: str) -> dict[str, Resource]:
+def check_target(path: str | Path, *, overwrite: bool, flag: str = "overwrite=True") -> Path:
+    """Check that a dataset may be written at ``path``; return it as a ``Path``.
+
+    An interrupted earlier save of the same folder is finished first (see
+    :func:`recover_interrupted_save`). An existing folder is replaced only when ``overwrite``
+    is true **and** it holds a papa-analysis dataset and nothing else (or is empty), so a
+    mistyped ``--out`` never deletes unrelated files. Command-line tools call this before
+    doing their work, so a refusal costs nothing.
+
+    Parameters
+    ----------
+    path : str or Path
+        The folder to write.
+    overwrite : bool
+        Whether an existing dataset there may be replaced.
+    flag : str
+        How the caller spells the overwrite option, for the message.
+
+    Returns
+    -------
+    Path
+
+    Raises
+    ------
+    InputError
+        When ``path`` exists and may not be replaced, saying why.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> check_target(tempfile.mkdtemp() + "/new", overwrite=False).name
+    'new'
+    """
+    if not isinstance(path, str | Path) or str(path) == "":
+        raise InputError(f"save_dataset: path must be a folder path, got {path!r}")
+    target = Path(path)
+    recover_interrupted_save(target)
+    if not target.exists() and not target.is_symlink():
+        return target
+    if not overwrite:
+        raise InputError(f"{target} already exists (pass {flag} to replace it)")
+    if target.is_symlink() or not target.is_dir():
+        raise InputError(f"refusing to replace {target}: it is not a folder")
+    reason = _not_a_dataset(target)
+    if reason:
+        raise InputError(
+            f"refusing to replace {target}: {reason}. Only a folder holding a papa-analysis "
+            "dataset (and nothing else) is replaced; choose another output folder or move "
+            "the files away"
+        )
+    return target
+
+
+def recover_interrupted_save(target: Path) -> None:
+    """Finish what a save of ``target`` killed mid-way left beside it.
+
+    A save writes ``.<name>.papa-new-*``, renames the old dataset to ``.<name>.papa-old-*``,
+    renames the new one in and deletes the old. If the process died after the first rename,
+    ``target`` is missing and the old dataset is whole under its hidden name: it is put back
+    (the interrupted save never completed). Every other leftover is deleted.
+    """
+    parent = target.parent
+    if not parent.is_dir():
+        return
+    old = sorted(parent.glob(f".{glob.escape(target.name)}{OLD_TAG}*"))
+    if old and not target.exists() and (old[-1] / DESCRIPTOR).is_file():
+        _rename(old[-1], target)
+        old = old[:-1]
+    for leftover in [*old, *parent.glob(f".{glob.escape(target.name)}{NEW_TAG}*")]:
+        shutil.rmtree(leftover, ignore_errors=True)
+
+
+def _not_a_dataset(folder: Path) -> str:
+    """Why ``folder`` must not be replaced, or ``""`` when it is a dataset (or empty)."""
+    entries = list(folder.rglob("*"))
+    if not entries:
+        return ""
+    try:
+        raw = json.loads((folder / DESCRIPTOR).read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        return f"it holds no {DESCRIPTOR}, so it is not a dataset"
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError):
+        return f"its {DESCRIPTOR} cannot be read"
+    if not isinstance(raw, dict) or raw.get("profile") != "papa-dataset":
+        return f"its {DESCRIPTOR} is not a papa-analysis dataset (profile 'papa-dataset')"
+    listed = {DESCRIPTOR}
+    for res in raw.get("resources", []):
+        paths = res.get("path", []) if isinstance(res, dict) else []
+        listed |= {paths} if isinstance(paths, str) else set(paths)
+    stray = sorted(
+        p.relative_to(folder).as_posix()
+        for p in entries
+        if (p.is_file() or p.is_symlink()) and p.relative_to(folder).as_posix() not in listed
+    )
+    if stray:
+        shown = ", ".join(stray[:5]) + (f" (+{len(stray) - 5} more)" if len(stray) > 5 else "")
+        return f"it holds files its {DESCRIPTOR} does not list: {shown}"
+    return ""
+
+
+def _swap_in(new: Path, target: Path) -> None:
+    """Move ``new`` to ``target``; at every instant one whole dataset is on disk."""
+    old = None
+    if target.exists():
+        old = target.with_name(f".{target.name}{OLD_TAG}{uuid.uuid4().hex[:12]}")
+        try:
+            _rename(target, old)
+        except BaseException:
+            shutil.rmtree(new, ignore_errors=True)
+            raise
+    try:
+        _rename(new, target)
+    except BaseException:
+        if old is not None:
+            _rename(old, target)
+        shutil.rmtree(new, ignore_errors=True)
+        raise
+    if old is not None:
+        # the new dataset is in place; a failure here leaves only a hidden folder that the
+        # next save of this target deletes
+        shutil.rmtree(old, ignore_errors=True)
+
+
+def _rename(src: Path, dst: Path) -> None:
+    """One rename, on its own so that tests can interrupt a save at each step."""
+    os.rename(src, dst)
+
+
+def _write_tables(tables: dict[str, pd.DataFrame], folder: Path, fmt: str) -> dict[str, Resource]:
     resources: dict[str, Resource] = {}
-    for name, df in dataset.tables().items():
+    for name, df in tables.items():
         columns = [c for c in table_schema(name).field_names if c in df.columns]
         columns += [c for c in df.columns if c not in columns]
         df = df[columns]
         if name == "frames":
             (folder / "frames").mkdir()
-            paths = []
             ordered = df.sort_values(["session_id", *FRAME_ORDER], kind="stable")
-            for session, part in ordered.groupby("session_id", observed=True, sort=True):
-                rel = f"frames/session_id={session}.{fmt}"
-                _write(part.reset_index(drop=True), folder / rel, fmt)
-                paths.append(rel)
-            resources[name] = Resource(name, tuple(paths), fmt)
+            parts = {
+                f"frames/session_id={session}.{fmt}": part
+                for session, part in ordered.groupby("session_id", observed=True, sort=True)
+            }
         else:
-            rel = f"{name}.{fmt}"
-            _write(df.reset_index(drop=True), folder / rel, fmt)
-            resources[name] = Resource(name, (rel,), fmt)
+            parts = {f"{name}.{fmt}": df}
+        records = {}
+        for rel, part in parts.items():
+            _write(part.reset_index(drop=True), folder / rel, fmt)
+            records[rel] = FileRecord.of_file(folder / rel, len(part))
+        resources[name] = Resource(name, tuple(parts), fmt, records)
     return resources
 
 

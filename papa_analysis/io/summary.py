@@ -2,12 +2,18 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from papa_analysis.io.dataset import Dataset
+from papa_analysis.io.checks import sample_intervals, trial_spans
+from papa_analysis.io.dataset import Dataset, DatasetMeta
+from papa_analysis.io.load import scan_dataset
+from papa_analysis.io.problems import DatasetError
+from papa_analysis.schema import TABLES
 
 
 @dataclass(frozen=True)
@@ -61,7 +67,7 @@ class DatasetSummary:
 
 
 def summarize(dataset: Dataset) -> DatasetSummary:
-    """Summarise ``dataset`` (see :class:`DatasetSummary`).
+    """Summarise an in-memory ``dataset`` (see :class:`DatasetSummary`).
 
     Examples
     --------
@@ -70,36 +76,71 @@ def summarize(dataset: Dataset) -> DatasetSummary:
     >>> int(s.conditions["trials"].sum())
     12
     """
-    rows = pd.DataFrame(
-        {"table": list(dataset.tables()), "rows": [len(t) for t in dataset.tables().values()]}
+    rows = {name: len(t) for name, t in dataset.tables().items()}
+    frames = dataset.frames
+    return _summary(
+        dataset.meta, dataset.tables(), rows, trial_spans(frames), sample_intervals(frames)
     )
-    trials = dataset.trials.merge(dataset.sessions, on="session_id")
+
+
+def summarize_folder(path: str | Path, *, fast: bool = False) -> DatasetSummary:
+    """Validate a dataset folder and summarise it, reading frames one session at a time.
+
+    Memory is bounded by the largest session (plus 4 bytes per frame row for the sampling
+    intervals), however many sessions the dataset has.
+
+    Raises
+    ------
+    DatasetError
+        When the dataset is invalid.
+
+    Examples
+    --------
+    >>> round(summarize_folder("tests/data/example-dataset").median_rate_hz, 1)
+    70.0
+    """
+    scan = scan_dataset(path, fast=fast)
+    if any(p.severity == "error" for p in scan.problems):
+        raise DatasetError(str(path), scan.problems)
+    assert scan.meta is not None  # no errors means the descriptor was read
+    return _summary(scan.meta, scan.tables, scan.rows, scan.spans, scan.intervals)
+
+
+def _summary(
+    meta: DatasetMeta,
+    tables: Mapping[str, pd.DataFrame],
+    rows: Mapping[str, int],
+    spans: pd.DataFrame,
+    intervals: np.ndarray,
+) -> DatasetSummary:
+    counts = pd.DataFrame(
+        {"table": [t for t in TABLES if t in rows], "rows": [rows[t] for t in TABLES if t in rows]}
+    )
+    sessions = tables["sessions"]
+    trials = tables["trials"].merge(sessions, on="session_id")
     conditions = (
         trials.groupby("condition", observed=True)
         .agg(sessions=("session_id", "nunique"), trials=("trial", "size"))
         .join(
-            dataset.blocks.merge(dataset.sessions, on="session_id")
+            tables["blocks"]
+            .merge(sessions, on="session_id")
             .groupby("condition", observed=True)
             .size()
             .rename("blocks")
         )
         .reset_index()[["condition", "sessions", "blocks", "trials"]]
     )
-    frames = dataset.frames
-    span = frames.groupby(["session_id", "block"], observed=True)["time"].agg(["min", "max"])
-    duration = float((span["max"] - span["min"]).sum())
-    keys = [frames[c].to_numpy() for c in ("session_id", "block", "trial", "point")]
-    same = np.ones(len(frames) - 1, dtype=bool) if len(frames) > 1 else np.zeros(0, dtype=bool)
-    for k in keys:
-        same &= k[1:] == k[:-1]
-    dt = np.diff(frames["time"].to_numpy())[same]
-    rate = float(1 / np.median(dt)) if dt.size else float("nan")
+    block_span = spans.groupby(["session_id", "block"], observed=True).agg(
+        start=("t_min", "min"), end=("t_max", "max")
+    )
+    duration = float((block_span["end"] - block_span["start"]).sum())
+    rate = float(1 / np.median(intervals.astype("float64"))) if intervals.size else float("nan")
     return DatasetSummary(
-        dataset.meta.name,
-        dataset.meta.simulated,
-        rows,
+        meta.name,
+        meta.simulated,
+        counts,
         conditions,
         duration,
         rate,
-        dataset.meta.nominal_rate_hz,
+        meta.nominal_rate_hz,
     )

@@ -9,6 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from papa_analysis.errors import InputError
 from papa_analysis.io import (
     DatasetError,
     DatasetWarning,
@@ -73,7 +74,7 @@ def test_iter_sessions_yields_one_session_each(tmp_path):
 
 
 def test_unknown_session_requested(tmp_path):
-    with pytest.raises(DatasetError, match=r"requested sessions \['S99'\]"):
+    with pytest.raises(InputError, match=r"requested sessions \['S99'\]"):
         load_dataset(EXAMPLE, sessions=["S99"])
 
 
@@ -99,7 +100,10 @@ def test_table_not_listed(example_copy):
     pkg = json.loads((example_copy / "datapackage.json").read_text())
     pkg["resources"] = [r for r in pkg["resources"] if r["name"] != "blocks"]
     (example_copy / "datapackage.json").write_text(json.dumps(pkg))
-    assert any("[blocks]" in e and "not listed" in e for e in errors(example_copy))
+    assert any(
+        "[blocks]" in e and "table 'blocks' is missing from datapackage.json" in e
+        for e in errors(example_copy)
+    )
 
 
 def test_descriptor_not_json(example_copy):
@@ -119,8 +123,14 @@ def test_truncated_parquet(tmp_path):
     part = out / "frames" / "session_id=S01.parquet"
     part.write_bytes(part.read_bytes()[:200])
     found = errors(out)
+    assert any("session_id=S01.parquet [frames]" in e and "cut off" in e for e in found)
+    pkg = json.loads((out / "datapackage.json").read_text())
+    for res in pkg["resources"]:
+        res.pop("papa_files", None)  # without the records, reading the file fails
+    (out / "datapackage.json").write_text(json.dumps(pkg))
     assert any(
-        "session_id=S01.parquet [frames]" in e and "cannot read the Parquet" in e for e in found
+        "session_id=S01.parquet [frames]" in e and "cannot read the Parquet" in e
+        for e in errors(out)
     )
 
 

@@ -1,0 +1,224 @@
+"""Checks across tables and fields: is every session complete, do the events make sense?
+
+The schema checks look at one value or one key at a time; these look at how values relate.
+Data that cannot be right (a trial whose events run backwards, an actor on both sides) is an
+error; data that is odd but may be a study's design (a block without trials, a session
+sampled at another rate) is a warning naming its check, which
+``validate_dataset(silence=[...])`` and ``papa validate --silence CHECK`` drop.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import replace
+
+import numpy as np
+import pandas as pd
+
+from papa_analysis.io.checks import Origin
+from papa_analysis.io.problems import Problem
+
+#: Warning checks a user may silence, and what each one flags.
+PLAUSIBILITY_CHECKS: dict[str, str] = {
+    "block-without-trials": "a block with no row in trials",
+    "event-outside-frames": "an event time outside its trial's frame time range",
+    "time-jump": "one gap between consecutive samples far longer than the sampling interval",
+    "sampling-rate": "a session sampled at a rate far from the other sessions'",
+}
+#: Event columns of trials in the order a trial's events happen.
+EVENT_ORDER = ("appear_time", "pickup_time", "release_time", "receive_time", "place_time")
+#: A session whose median rate differs from the dataset's median by more than this factor.
+RATE_FACTOR = 1.5
+TRIAL_KEY = ["session_id", "block", "trial"]
+#: An event may fall this many nominal sample intervals outside its trial's frames: events
+#: happen between samples, and sample times jitter (the simulator's by a few percent).
+EVENT_SLACK_SAMPLES = 2
+
+
+def _keys(df: pd.DataFrame, cols: list[str]) -> pd.MultiIndex:
+    return pd.MultiIndex.from_frame(df[cols].astype(object))
+
+
+def check_completeness(
+    tables: Mapping[str, pd.DataFrame], spans: pd.DataFrame, origins: Mapping[str, Origin]
+) -> list[Problem]:
+    """Sessions without blocks or frames, blocks without trials, trials without frames.
+
+    ``spans`` has one row per ``(session_id, block, trial)`` that has frames.
+    """
+    sessions, blocks, trials = tables["sessions"], tables["blocks"], tables["trials"]
+    problems: list[Problem | None] = []
+    no_blocks = ~sessions["session_id"].isin(blocks["session_id"]).to_numpy()
+    problems.append(
+        origins["sessions"].locate(
+            "sessions",
+            "session_id",
+            no_blocks,
+            "session has no blocks: table 'blocks' must say who stood on which side",
+            sessions["session_id"].to_numpy(),
+        )
+    )
+    empty_block = ~_keys(blocks, ["session_id", "block"]).isin(
+        _keys(trials, ["session_id", "block"])
+    )
+    problems.append(
+        _warning(
+            origins["blocks"].locate(
+                "blocks",
+                "session_id,block",
+                empty_block,
+                "block has no trials",
+                blocks["session_id"].to_numpy(),
+            ),
+            "block-without-trials",
+        )
+    )
+    with_frames = set(spans["session_id"].astype(str))
+    no_frames = (
+        sessions["session_id"].isin(trials["session_id"])
+        & ~sessions["session_id"].astype(str).isin(with_frames)
+    ).to_numpy()
+    problems.append(
+        origins["sessions"].locate(
+            "sessions",
+            "session_id",
+            no_frames,
+            "session has trials but no frames (a frames file missing from datapackage.json?)",
+            sessions["session_id"].to_numpy(),
+        )
+    )
+    in_framed_session = trials["session_id"].astype(str).isin(with_frames).to_numpy()
+    trial_no_frames = in_framed_session & ~_keys(trials, TRIAL_KEY).isin(_keys(spans, TRIAL_KEY))
+    problems.append(
+        origins["trials"].locate(
+            "trials",
+            "session_id,block,trial",
+            trial_no_frames,
+            "trial has no frames",
+            np.array(list(trials[TRIAL_KEY].itertuples(index=False, name=None)), dtype=object)
+            if trial_no_frames.any()
+            else None,
+        )
+    )
+    return [p for p in problems if p is not None]
+
+
+def check_trial_events(
+    trials: pd.DataFrame, spans: pd.DataFrame, origin: Origin, nominal_rate_hz: float
+) -> list[Problem]:
+    """Events in order, inside the trial's frames, and a pass with its release and receipt."""
+    problems: list[Problem | None] = []
+    present = [c for c in EVENT_ORDER if c in trials.columns]
+    latest = np.full(len(trials), -np.inf)
+    latest_name = np.full(len(trials), "", dtype=object)
+    for col in present:
+        t = trials[col].to_numpy(dtype="float64", na_value=np.nan)
+        early = np.isfinite(t) & (t < latest)
+        if early.any():
+            before = pd.unique(latest_name[early])
+            problems.append(
+                origin.locate(
+                    "trials",
+                    col,
+                    early,
+                    f"{col} is earlier than {', '.join(before)}: a trial's events happen in "
+                    f"the order {' <= '.join(EVENT_ORDER)}",
+                    t,
+                )
+            )
+        later = np.isfinite(t) & ~early
+        latest = np.where(later, t, latest)
+        latest_name = np.where(later, col, latest_name)
+    if "passed" in trials.columns:
+        passed = trials["passed"].fillna(False).to_numpy(dtype=bool)
+        for col in ("release_time", "receive_time"):
+            if col not in trials.columns or trials[col].isna().all():
+                continue  # a logger that does not record this event at all
+            missing = passed & trials[col].isna().to_numpy()
+            problems.append(
+                origin.locate("trials", col, missing, f"passed is true but {col} is missing", None)
+            )
+    if present and len(spans):
+        tol = EVENT_SLACK_SAMPLES / nominal_rate_hz
+        problems += _outside_frames(trials, spans, origin, present, tol)
+    return [p for p in problems if p is not None]
+
+
+def _outside_frames(
+    trials: pd.DataFrame, spans: pd.DataFrame, origin: Origin, cols: list[str], tol: float
+) -> list[Problem | None]:
+    framed = (
+        trials[TRIAL_KEY]
+        .astype(object)
+        .merge(
+            spans[[*TRIAL_KEY, "t_min", "t_max"]].astype({c: object for c in TRIAL_KEY}),
+            on=TRIAL_KEY,
+            how="left",
+        )
+    )
+    lo = framed["t_min"].to_numpy(dtype="float64") - tol
+    hi = framed["t_max"].to_numpy(dtype="float64") + tol
+    out = []
+    for col in cols:
+        t = trials[col].to_numpy(dtype="float64", na_value=np.nan)
+        outside = np.isfinite(t) & np.isfinite(lo) & ((t < lo) | (t > hi))
+        out.append(
+            _warning(
+                origin.locate(
+                    "trials",
+                    col,
+                    outside,
+                    f"{col} lies outside the time range of the trial's frames",
+                    t,
+                ),
+                "event-outside-frames",
+            )
+        )
+    return out
+
+
+def check_actors(blocks: pd.DataFrame, origin: Origin) -> list[Problem]:
+    """The same participant on both sides of a block."""
+    if not {"actor_A", "actor_B"} <= set(blocks.columns):
+        return []
+    same = (blocks["actor_A"].astype(object) == blocks["actor_B"].astype(object)).to_numpy()
+    found = origin.locate(
+        "blocks",
+        "actor_A,actor_B",
+        same & blocks["actor_A"].notna().to_numpy(),
+        "the same participant stands on both sides of the block",
+        blocks["actor_A"].to_numpy(),
+    )
+    return [] if found is None else [found]
+
+
+def check_rates(rates: pd.DataFrame) -> list[Problem]:
+    """Sessions whose measured sampling rate is far from the other sessions' median.
+
+    ``rates`` has ``file, session_id, rate_hz``, one row per frames file.
+    """
+    rates = rates[np.isfinite(rates["rate_hz"])].reset_index(drop=True)
+    if len(rates) < 2:
+        return []
+    values = rates["rate_hz"].to_numpy()
+    problems = []
+    for i, r in enumerate(rates.itertuples()):
+        others = float(np.median(np.delete(values, i)))
+        if others / RATE_FACTOR <= r.rate_hz <= others * RATE_FACTOR:
+            continue
+        problems.append(
+            Problem(
+                "frames",
+                r.file,
+                f"session {r.session_id} is sampled at {r.rate_hz:.3g} Hz, far from the "
+                f"other sessions' median of {others:.3g} Hz",
+                "time",
+                severity="warning",
+                check="sampling-rate",
+            )
+        )
+    return problems
+
+
+def _warning(problem: Problem | None, check: str) -> Problem | None:
+    return None if problem is None else replace(problem, severity="warning", check=check)
