@@ -1,7 +1,8 @@
 """Peak memory of ``papa validate`` and ``papa info`` as sessions grow (target <= 600 MB, flat).
 
 Each command runs in a fresh process, as a user meets it; its peak resident set size comes
-from the kernel's accounting of the finished child (``os.wait4``). Baseline, measured in the
+from the kernel's accounting of the finished child (``getrusage(RUSAGE_CHILDREN)`` in
+a small launcher process). Baseline, measured in the
 same run on the same folders: the whole-load approach both commands used before, i.e. a
 fresh process that runs ``load_dataset`` (every frame in memory at once; that is what
 ``validate`` did) and then ``summarize`` on it (what ``info`` did).
@@ -17,7 +18,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import shutil
 import subprocess
 import sys
@@ -85,15 +85,25 @@ def replicate(base: Path, out: Path, copies: int) -> Path:
     return out
 
 
+#: A small launcher runs each measured command, so the child's peak RSS is its own: a child
+#: forked straight from this process would start from this process's (large) image.
+LAUNCHER = (
+    "import resource, subprocess, sys; "
+    "code = subprocess.run(sys.argv[1:], stdout=subprocess.DEVNULL).returncode; "
+    "print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss); sys.exit(code)"
+)
+
+
 def peak_rss_mb(args: list[str]) -> tuple[float, float]:
     """Peak RSS (MB) and wall time (s) of a fresh process running ``args``."""
     start = time.perf_counter()
-    proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    _, status, usage = os.wait4(proc.pid, 0)
+    done = subprocess.run(
+        [sys.executable, "-c", LAUNCHER, *args], capture_output=True, text=True, check=False
+    )
     seconds = time.perf_counter() - start
-    if os.waitstatus_to_exitcode(status) != 0:
-        raise SystemExit(f"{' '.join(args)} failed: {proc.stderr.read().decode()}")
-    return usage.ru_maxrss / 1024, seconds
+    if done.returncode != 0:
+        raise SystemExit(f"{' '.join(args)} failed: {done.stderr}")
+    return int(done.stdout.split()[-1]) / 1024, seconds
 
 
 def main() -> None:
@@ -110,6 +120,7 @@ def main() -> None:
             path = replicate(base, Path(tmp) / f"s{n}", n // BASE_SESSIONS)
             rows = 252_000 * n
             runs = [
+                ("papa --version (start-up only)", [papa, "--version"]),
                 ("papa validate", [papa, "validate", str(path)]),
                 ("papa info", [papa, "info", str(path)]),
                 ("baseline: whole load + summarize", [sys.executable, "-c", WHOLE_LOAD, str(path)]),

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import shutil
 from pathlib import Path
@@ -20,7 +21,17 @@ EXAMPLE = DATA / "example-dataset"
 
 @pytest.fixture
 def example_copy(tmp_path: Path) -> Path:
-    """A writable copy of the committed CSV example dataset."""
+    """A writable copy of the committed CSV example dataset, without integrity records.
+
+    Tests edit its files by hand to provoke one problem each; without the recorded sizes and
+    hashes (``papa_files``) the edit itself is not reported too.
+    """
     dest = tmp_path / "example-dataset"
     shutil.copytree(EXAMPLE, dest)
+    descriptor = dest / "datapackage.json"
+    package = json.loads(descriptor.read_text())
+    for resource in package["resources"]:
+        for key in ("papa_files", "bytes", "hash"):
+            resource.pop(key, None)
+    descriptor.write_text(json.dumps(package, indent=2) + "\n")
     return dest

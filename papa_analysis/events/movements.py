@@ -83,6 +83,15 @@ def planar_speed(
     >>> planar_speed(t, 0.5 * t, 0 * t, smooth_s=0).round(6).tolist()
     [0.5, 0.5, 0.5, 0.5, 0.5]
     """
+    try:
+        time, x, y = (np.asarray(a, dtype="float64") for a in (time, x, y))
+    except (TypeError, ValueError) as exc:
+        raise InputError(f"time, x and y must be arrays of numbers: {exc}") from None
+    if not (time.ndim == x.ndim == y.ndim == 1 and time.size == x.size == y.size > 0):
+        raise InputError(
+            f"time, x and y must be non-empty 1-D arrays of one length, got shapes {time.shape}, "
+            f"{x.shape} and {y.shape}"
+        )
     n = time.size
     starts = np.array([0]) if starts is None else np.asarray(starts, dtype=np.int64)
     lengths = np.diff(np.append(starts, n))

@@ -23,6 +23,7 @@ from papa_analysis.events._tracks import (
     align,
     key_tuples,
     require_columns,
+    require_dataset,
     trial_keys,
 )
 from papa_analysis.events.thresholds import EventThresholds
@@ -90,6 +91,7 @@ def derive_events(
     >>> ev[["pickup_side", "outcome"]].iloc[0].tolist()
     ['A', 'placed']
     """
+    require_dataset(dataset, "derive_events")
     return derive_trial_events(
         dataset.frames,
         dataset.trials,
@@ -189,6 +191,8 @@ def derive_trial_events(
     """
     keys = trial_keys()
     require_columns(trials, [*keys, "color"], "trials")
+    if not isinstance(frames, pd.DataFrame) or frames.empty:
+        raise InputError("frames is empty: events are derived from the frames of each trial")
     if holder not in ("auto", "logged", "derived"):
         raise InputError(f"holder must be 'auto', 'logged' or 'derived', got {holder!r}")
     if pickup_rule not in ("contact", "motion"):

@@ -156,12 +156,16 @@ def iter_sessions(path: str | Path, *, columns: ColumnSelection = None) -> Itera
     [1, 1]
     """
     folder = _folder(path)
+    _check_columns_arg(columns)
     descriptor, problems = read_descriptor(folder)
     _raise_or_warn(str(folder), problems)
     sessions, _, problems = _read_resource(folder, descriptor, "sessions", None, None, fast=True)
     _raise_or_warn(str(folder), problems)
-    for session in sessions["session_id"]:
-        yield load_dataset(folder, sessions=[str(session)], columns=columns)
+    # checked above, when called; reading happens as the caller iterates
+    return (
+        load_dataset(folder, sessions=[str(session)], columns=columns)
+        for session in sessions["session_id"]
+    )
 
 
 def validate_tables(dataset: Dataset) -> list[Problem]:
@@ -219,8 +223,8 @@ class Scan:
         Row count of every table read, frames included.
     spans : pandas.DataFrame
         Each trial's frame time range (:func:`~papa_analysis.io.checks.trial_spans`).
-    intervals : numpy.ndarray
-        Every interval between consecutive samples of a trial and point (float32).
+    rates : pandas.DataFrame
+        ``file, session_id, rate_hz``: each frames file's median measured sampling rate.
     problems : list of Problem
     """
 
@@ -228,7 +232,7 @@ class Scan:
     tables: dict[str, pd.DataFrame]
     rows: dict[str, int]
     spans: pd.DataFrame
-    intervals: np.ndarray
+    rates: pd.DataFrame
     problems: list[Problem]
 
 
@@ -249,7 +253,7 @@ def scan_dataset(
     """
     folder = _folder(path)
     silence = _silence_list(silence)
-    empty = Scan(None, {}, {}, trial_spans(_no_frames()), np.zeros(0, np.float32), [])
+    empty = Scan(None, {}, {}, trial_spans(_no_frames()), file_rates([]), [])
     descriptor, problems = read_descriptor(folder)
     if descriptor is None:
         return replace(empty, problems=problems)
@@ -289,7 +293,7 @@ def scan_dataset(
             tables, frames.spans, origins, descriptor.meta.nominal_rate_hz
         )
     problems = [p for p in problems if p.check is None or p.check not in silence]
-    return Scan(descriptor.meta, tables, rows, frames.spans, frames.intervals, problems)
+    return Scan(descriptor.meta, tables, rows, frames.spans, frames.rates, problems)
 
 
 @dataclass(frozen=True)
@@ -298,7 +302,6 @@ class _Frames:
     rows: int
     spans: pd.DataFrame
     rates: pd.DataFrame
-    intervals: np.ndarray
     problems: list[Problem]
 
 
@@ -312,7 +315,7 @@ def _scan_frames(
     keep: bool,
 ) -> _Frames:
     """Frames file by file; cross-table checks only when the other tables are sound."""
-    parts, spans, rates, intervals, problems, rows = [], [], [], [], [], 0
+    parts, spans, rates, problems, rows = [], [], [], [], 0
     for rel, part, found in _frame_files(folder, descriptor, sessions, columns, fast):
         problems += found
         if part is None:
@@ -323,12 +326,8 @@ def _scan_frames(
             problems += check_keys({**tables, "frames": part}, table_schema("frames"), origin)
             problems += check_frames(part, descriptor.meta.geometry, origin)
         spans.append(trial_spans(part))
-        dt = sample_intervals(part)
-        intervals.append(dt)
-        positive = dt[dt > 0]
         session = descriptor.resources["frames"].session_of(rel) or ""
-        rate = float(1 / np.median(positive)) if positive.size else float("nan")
-        rates.append((rel, session, rate))
+        rates.append((rel, session, median_rate_hz(part)))
         if keep:
             parts.append(part)
     table = None
@@ -342,8 +341,7 @@ def _scan_frames(
         table,
         rows,
         pd.concat(spans, ignore_index=True) if spans else trial_spans(_no_frames()),
-        pd.DataFrame(rates, columns=["file", "session_id", "rate_hz"]),
-        np.concatenate(intervals) if intervals else np.zeros(0, np.float32),
+        file_rates(rates),
         problems,
     )
 
@@ -362,6 +360,18 @@ def _frame_files(
             continue
         part, found = _read_file(folder, resource, rel, sessions, columns, fast)
         yield rel, part, found
+
+
+def file_rates(rows: list[tuple[str, str, float]]) -> pd.DataFrame:
+    """``file, session_id, rate_hz`` from one tuple per frames file."""
+    return pd.DataFrame(rows, columns=["file", "session_id", "rate_hz"])
+
+
+def median_rate_hz(frames: pd.DataFrame) -> float:
+    """The sampling rate (Hz) of the median interval between consecutive samples."""
+    dt = sample_intervals(frames)
+    positive = dt[dt > 0]
+    return float(1 / np.median(positive)) if positive.size else float("nan")
 
 
 def _no_frames() -> pd.DataFrame:

@@ -9,9 +9,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from papa_analysis.io.checks import sample_intervals, trial_spans
+from papa_analysis.io.checks import trial_spans
 from papa_analysis.io.dataset import Dataset, DatasetMeta
-from papa_analysis.io.load import scan_dataset
+from papa_analysis.io.load import file_rates, median_rate_hz, scan_dataset
 from papa_analysis.io.problems import DatasetError
 from papa_analysis.schema import TABLES
 
@@ -33,7 +33,8 @@ class DatasetSummary:
     duration_s : float
         Sum over blocks of the time spanned by the block's frames.
     median_rate_hz : float
-        Median sampling rate measured from consecutive time stamps of each trial and point.
+        Median over sessions of each session's sampling rate, measured from the median
+        interval between consecutive time stamps of a trial and point.
     nominal_rate_hz : float
         The rate the metadata declares.
     """
@@ -78,16 +79,17 @@ def summarize(dataset: Dataset) -> DatasetSummary:
     """
     rows = {name: len(t) for name, t in dataset.tables().items()}
     frames = dataset.frames
-    return _summary(
-        dataset.meta, dataset.tables(), rows, trial_spans(frames), sample_intervals(frames)
-    )
+    rates = [
+        ("", str(session), median_rate_hz(part))
+        for session, part in frames.groupby("session_id", observed=True)
+    ]
+    return _summary(dataset.meta, dataset.tables(), rows, trial_spans(frames), file_rates(rates))
 
 
 def summarize_folder(path: str | Path, *, fast: bool = False) -> DatasetSummary:
     """Validate a dataset folder and summarise it, reading frames one session at a time.
 
-    Memory is bounded by the largest session (plus 4 bytes per frame row for the sampling
-    intervals), however many sessions the dataset has.
+    Memory is bounded by the largest session, however many sessions the dataset has.
 
     Raises
     ------
@@ -103,7 +105,7 @@ def summarize_folder(path: str | Path, *, fast: bool = False) -> DatasetSummary:
     if any(p.severity == "error" for p in scan.problems):
         raise DatasetError(str(path), scan.problems)
     assert scan.meta is not None  # no errors means the descriptor was read
-    return _summary(scan.meta, scan.tables, scan.rows, scan.spans, scan.intervals)
+    return _summary(scan.meta, scan.tables, scan.rows, scan.spans, scan.rates)
 
 
 def _summary(
@@ -111,7 +113,7 @@ def _summary(
     tables: Mapping[str, pd.DataFrame],
     rows: Mapping[str, int],
     spans: pd.DataFrame,
-    intervals: np.ndarray,
+    rates: pd.DataFrame,
 ) -> DatasetSummary:
     counts = pd.DataFrame(
         {"table": [t for t in TABLES if t in rows], "rows": [rows[t] for t in TABLES if t in rows]}
@@ -134,7 +136,9 @@ def _summary(
         start=("t_min", "min"), end=("t_max", "max")
     )
     duration = float((block_span["end"] - block_span["start"]).sum())
-    rate = float(1 / np.median(intervals.astype("float64"))) if intervals.size else float("nan")
+    # sessions, not files: an unpartitioned frames file holds every session at once
+    per_session = rates.groupby("session_id")["rate_hz"].median()
+    rate = float(np.nanmedian(per_session)) if per_session.notna().any() else float("nan")
     return DatasetSummary(
         meta.name,
         meta.simulated,

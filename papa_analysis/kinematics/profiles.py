@@ -180,7 +180,8 @@ def segment_profiles(
     idx = _ragged_range(lo[valid], counts[valid])
     t_cat, f_cat = times[idx], coords[idx]
     lengths = counts[valid]
-    starts = np.concatenate([[0], np.cumsum(lengths)[:-1]]).astype(np.intp)
+    # empty when no segment has frames: every segment then carries its note
+    starts = (np.cumsum(lengths) - lengths).astype(np.intp)
     distance = np.linalg.norm(f_cat[starts + lengths - 1] - f_cat[starts], axis=1)
     if smooth is not None:
         failed = _smooth_in_place(t_cat, f_cat, starts, lengths, smooth)
