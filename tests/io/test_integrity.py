@@ -129,3 +129,10 @@ def test_validate_cli_fast_flag(saved, capsys):
     assert main(["validate", str(saved)]) == 1
     assert main(["validate", "--fast", str(saved)]) == 0
     assert "valid (0 error(s)" in capsys.readouterr().out
+
+
+def test_malformed_record_is_a_descriptor_error(saved):
+    pkg = json.loads((saved / "datapackage.json").read_text())
+    pkg["resources"][0]["papa_files"][0]["bytes"] = "many"
+    (saved / "datapackage.json").write_text(json.dumps(pkg))
+    assert any("papa_files/0/bytes" in m and "'many'" in m for m in messages(saved))
