@@ -31,6 +31,7 @@ from papa_analysis.geometry import TaskGeometry
 from papa_analysis.importers.mapping import LENGTH_UNITS, closest
 from papa_analysis.io.checks import coerce_table
 from papa_analysis.io.dataset import Dataset, DatasetMeta
+from papa_analysis.io.paths import as_path
 from papa_analysis.io.problems import DatasetError
 from papa_analysis.schema import TABLES, table_schema
 
@@ -105,7 +106,9 @@ def export_bids(
     for name, label in (("task", task), ("tracksys", tracksys)):
         if not _LABEL.match(label):
             raise InputError(f"export_bids: {name} must be letters and digits, got {label!r}")
-    target = Path(path)
+    if not isinstance(dataset, Dataset):
+        raise InputError(f"export_bids: expected a Dataset, got {type(dataset).__name__}")
+    target = as_path(path, "BIDS folder")
     if target.exists() and not overwrite:
         raise InputError(f"export_bids: {target} exists; pass overwrite=True to replace it")
     labels = _session_labels(dataset.sessions)
@@ -321,7 +324,7 @@ def read_bids_frames(path: str | Path, *, points: dict[str, str] | None = None) 
     >>> len(frames) == len(ds.frames)
     True
     """
-    root = Path(path)
+    root = as_path(path, "BIDS folder")
     if not root.is_dir():
         raise InputError(f"BIDS folder {root} does not exist")
     files = sorted(root.rglob("*_motion.tsv"))
@@ -480,7 +483,7 @@ def import_bids(path: str | Path) -> Dataset:
     >>> back.meta.name, len(back.trials)
     ('example-dataset', 12)
     """
-    root = Path(path)
+    root = as_path(path, "BIDS folder")
     papa = root / "papa"
     if not (papa / "meta.json").is_file():
         raise InputError(

@@ -18,6 +18,7 @@ import numpy as np
 
 from papa_analysis.errors import InputError
 from papa_analysis.geometry import TaskGeometry
+from papa_analysis.io.paths import as_path
 from papa_analysis.scalars import is_finite_number, is_integer
 from papa_analysis.schema import table_schema
 
@@ -270,7 +271,7 @@ def read_mapping(path: str | Path) -> Mapping:
     >>> m.time_column, m.transform.units, [p.name for p in m.points]
     ('Time', 'm', ['hand_A', 'hand_B', 'disc'])
     """
-    p = Path(path)
+    p = as_path(path, "mapping file")
     try:
         text = p.read_text(encoding="utf-8")
     except FileNotFoundError:

@@ -9,8 +9,9 @@ is an in-memory :class:`~papa_analysis.io.Dataset` (``papa import`` saves it).
 from __future__ import annotations
 
 import hashlib
+import os
 import re
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -29,6 +30,7 @@ from papa_analysis.importers.mapping import (
     read_mapping,
 )
 from papa_analysis.io.dataset import Dataset, DatasetMeta
+from papa_analysis.io.paths import as_path
 from papa_analysis.schema import table_schema
 
 #: How far (m) tracked points may stray outside the table before a mapping is suspect.
@@ -76,7 +78,9 @@ def import_wide(files: Sequence[str | Path], mapping: Mapping | str | Path) -> D
     ['disc', 'hand_A', 'hand_B']
     """
     m = mapping if isinstance(mapping, Mapping) else read_mapping(mapping)
-    paths = [Path(f) for f in files]
+    if isinstance(files, str | os.PathLike) or not isinstance(files, Iterable):
+        raise InputError(f"import_wide: files must be a list of log file paths, got {files!r}")
+    paths = [as_path(f, "log file") for f in files]
     if not paths:
         raise InputError("import_wide: no log files given")
     frames, trials, ids, hashes = [], [], [], []

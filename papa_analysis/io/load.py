@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 import warnings
 from collections.abc import Collection, Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, replace
@@ -24,6 +23,7 @@ from papa_analysis.io.checks import (
 from papa_analysis.io.dataset import Dataset, DatasetMeta
 from papa_analysis.io.integrity import check_file, check_rows, unlisted_files
 from papa_analysis.io.package import DESCRIPTOR, Descriptor, Resource, read_descriptor
+from papa_analysis.io.paths import as_path
 from papa_analysis.io.plausibility import (
     PLAUSIBILITY_CHECKS,
     TRIAL_KEY,
@@ -427,9 +427,7 @@ def _completeness_checks(
 
 
 def _folder(path: str | Path) -> Path:
-    if not isinstance(path, str | os.PathLike) or str(path) == "":
-        raise InputError(f"expected a dataset folder path, got {path!r}")
-    return Path(path)
+    return as_path(path, "dataset folder")
 
 
 def _silence_list(silence: Collection[str]) -> frozenset[str]:

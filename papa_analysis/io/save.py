@@ -26,6 +26,7 @@ from papa_analysis.io.dataset import Dataset
 from papa_analysis.io.integrity import FileRecord
 from papa_analysis.io.load import typed_tables
 from papa_analysis.io.package import DESCRIPTOR, Resource, descriptor_json
+from papa_analysis.io.paths import as_path
 from papa_analysis.io.problems import DatasetError
 from papa_analysis.schema import table_schema
 
@@ -153,9 +154,7 @@ def check_target(path: str | Path, *, overwrite: bool, flag: str = "overwrite=Tr
     >>> check_target(tempfile.mkdtemp() + "/new", overwrite=False).name
     'new'
     """
-    if not isinstance(path, str | Path) or str(path) == "":
-        raise InputError(f"save_dataset: path must be a folder path, got {path!r}")
-    target = Path(path)
+    target = as_path(path, "dataset folder")
     recover_interrupted_save(target)
     if not target.exists() and not target.is_symlink():
         return target
