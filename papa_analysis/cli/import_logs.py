@@ -27,22 +27,26 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     parser.add_argument("--out", required=True, metavar="DIR", help="dataset folder to write")
     parser.add_argument("--format", choices=["parquet", "csv"], default="parquet")
-    parser.add_argument("--overwrite", action="store_true", help="replace an existing --out")
+    parser.add_argument(
+        "--overwrite",
+        action="store_true",
+        help="replace an existing dataset at --out (any other folder is refused)",
+    )
     parser.add_argument("files", nargs="+", metavar="FILES", help="log files (or BIDS folder)")
     parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Import, validate and save; print what was written."""
+    if args.bids and len(args.files) != 1:
+        raise InputError(f"--bids takes one BIDS folder, got {len(args.files)} paths")
+    from papa_analysis.io.save import check_target
+
+    check_target(args.out, overwrite=args.overwrite, flag="--overwrite")
     from papa_analysis.importers import import_bids, import_wide
     from papa_analysis.io import save_dataset
 
-    if args.bids:
-        if len(args.files) != 1:
-            raise InputError(f"--bids takes one BIDS folder, got {len(args.files)} paths")
-        dataset = import_bids(args.files[0])
-    else:
-        dataset = import_wide(args.files, args.mapping)
+    dataset = import_bids(args.files[0]) if args.bids else import_wide(args.files, args.mapping)
     out = save_dataset(dataset, args.out, format=args.format, overwrite=args.overwrite)
     print(
         f"imported {len(args.files)} file(s): {len(dataset.sessions)} session(s), "
