@@ -1,20 +1,41 @@
-"""Fit time of C45Classifier (Weka J48 semantics) beside scikit-learn's CART.
+"""Fit time of C45Classifier beside a warm Weka J48 on the same data, at 3,000, 30,000 and
+300,000 rows (both as CPU seconds of one fit).
 
-Baseline: ``sklearn.tree.DecisionTreeClassifier(criterion="entropy", min_samples_leaf=2)``
-on the same generated data (10 numeric features, 3 classes, label noise), measured in the
-same run. The best of a few repeats is printed for each, with the ratio.
+Data: 10 numeric features (rounded to 3 decimals), 3 classes with label noise. Ours is the
+median of a few fits in this process after one warm-up fit (numba's compiled split scan is
+then loaded; its first-call cost in a fresh process is printed separately). J48 (Weka 3.6,
+``-C 0.25 -M 2``) runs in one JVM that first fits the same data a few times, so the JIT has
+compiled it, then reports the median thread CPU time of the timed fits
+(``benchmarks/j48/J48Timing.java``). The leaves of both trees are printed side by side (Weka
+orders the class values by first appearance in the CSV, which can break a tie otherwise).
 
-Run: .venv/bin/python benchmarks/bench_c45.py
+Without Java and Weka (``/usr/share/java/weka.jar``, Debian's ``weka`` package) the J48
+figures are read from ``benchmarks/j48/j48_times.json``, which records the command and
+machine that produced them. ``--store`` measures J48 and rewrites that file.
+
+Run: .venv/bin/python benchmarks/bench_c45.py [--store] [--sizes 3000 30000 300000]
 """
 
 from __future__ import annotations
 
+import argparse
+import json
+import platform
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
-from sklearn.tree import DecisionTreeClassifier
+import pandas as pd
 
-from papa_analysis.decisions import C45Classifier
+HERE = Path(__file__).parent / "j48"
+STORED = HERE / "j48_times.json"
+WEKA_JAR = Path("/usr/share/java/weka.jar")
+SIZES = (3_000, 30_000, 300_000)
 
 
 def make_data(n_rows: int, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
@@ -25,28 +46,114 @@ def make_data(n_rows: int, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
     return X, y
 
 
-def best_time(fit, repeats: int) -> float:
+def repeats_for(n_rows: int) -> int:
+    return 5 if n_rows <= 3_000 else 3 if n_rows <= 30_000 else 1
+
+
+def first_call_seconds() -> float:
+    """A fresh process's first fit on 300 rows: import plus numba loading (or compiling)."""
+    code = (
+        "import time; t = time.perf_counter(); import numpy as np; "
+        "from papa_analysis.decisions import C45Classifier; "
+        "X = np.random.default_rng(0).normal(size=(300, 3)); "
+        "C45Classifier().fit(X, X[:, 0] > 0); print(time.perf_counter() - t)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    return float(out.stdout.strip())
+
+
+def ours(n_rows: int) -> tuple[float, int]:
+    from papa_analysis.decisions import C45Classifier
+
+    X, y = make_data(n_rows)
+    tree = C45Classifier().fit(X, y)  # warm-up
     times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fit()
-        times.append(time.perf_counter() - start)
-    return min(times)
+    for _ in range(repeats_for(n_rows)):
+        start = time.process_time()  # CPU time, like J48's: the machine may be shared
+        tree = C45Classifier().fit(X, y)
+        times.append(time.process_time() - start)
+    return statistics.median(times), tree.n_leaves_
+
+
+def j48_command(csv: Path, classes: Path, n_rows: int) -> list[str]:
+    warmups = 5 if n_rows <= 30_000 else 1
+    return [
+        "java",
+        "-cp",
+        f"{WEKA_JAR}:{classes}",
+        "J48Timing",
+        str(csv),
+        str(warmups),
+        str(repeats_for(n_rows) + 2),
+        "-C",
+        "0.25",
+        "-M",
+        "2",
+    ]
+
+
+def measure_j48(sizes: tuple[int, ...]) -> dict[str, dict[str, float | str]]:
+    out: dict[str, dict[str, float | str]] = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        classes = Path(tmp)
+        subprocess.run(
+            ["javac", "-cp", str(WEKA_JAR), "-d", tmp, str(HERE / "J48Timing.java")], check=True
+        )
+        for n_rows in sizes:
+            X, y = make_data(n_rows)
+            frame = pd.DataFrame(X, columns=[f"x{j}" for j in range(X.shape[1])])
+            frame["label"] = [f"c{v}" for v in y]
+            csv = classes / f"data{n_rows}.csv"
+            frame.to_csv(csv, index=False)
+            command = j48_command(csv, classes, n_rows)
+            line = subprocess.run(command, capture_output=True, text=True, check=True).stdout
+            fields = dict(item.split("=") for item in line.split())
+            out[str(n_rows)] = {
+                "cpu_s": float(fields["cpu_s"]),
+                "wall_s": float(fields["wall_s"]),
+                "leaves": int(fields["leaves"]),
+                "command": " ".join(command).replace(tmp, "$TMP"),
+            }
+    return out
 
 
 def main() -> None:
-    print(
-        f"{'rows':>8} {'C45Classifier (s)':>18} {'sklearn CART (s)':>17} {'ratio':>7} {'leaves':>7}"
-    )
-    for n_rows, repeats in [(3_000, 3), (100_000, 1)]:
-        X, y = make_data(n_rows)
-        ours = C45Classifier()
-        cart = DecisionTreeClassifier(criterion="entropy", min_samples_leaf=2, random_state=0)
-        t_ours = best_time(lambda: ours.fit(X, y), repeats)  # noqa: B023
-        t_cart = best_time(lambda: cart.fit(X, y), repeats)  # noqa: B023
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--store", action="store_true", help="measure J48 and rewrite the file")
+    parser.add_argument("--sizes", type=int, nargs="+", default=list(SIZES))
+    args = parser.parse_args()
+    sizes = tuple(args.sizes)
+    have_java = WEKA_JAR.exists() and shutil.which("java") and shutil.which("javac")
+    if have_java:
+        j48 = measure_j48(sizes)
+        source = "measured now"
+        if args.store:
+            STORED.write_text(
+                json.dumps(
+                    {
+                        "machine": f"{platform.machine()}, {platform.processor() or 'cpu'}",
+                        "note": "generated by benchmarks/bench_c45.py --store; data as make_data",
+                        "sizes": j48,
+                    },
+                    indent=2,
+                )
+                + "\n"
+            )
+    else:
+        j48 = json.loads(STORED.read_text())["sizes"]
+        source = f"stored in {STORED} (no Java/Weka here)"
+    print(f"fresh process, import + first 300-row fit: {first_call_seconds():.2f} s")
+    print(f"J48 figures: {source}")
+    print(f"{'rows':>8} {'ours (s)':>9} {'J48 (s)':>9} {'ours/J48':>9} {'leaves ours/J48':>16}")
+    for n_rows in sizes:
+        t_ours, leaves = ours(n_rows)
+        ref = j48.get(str(n_rows))
+        if ref is None:
+            print(f"{n_rows:>8} {t_ours:>9.3f} {'-':>9} {'-':>9} {leaves:>9}/-")
+            continue
         print(
-            f"{n_rows:>8} {t_ours:>18.3f} {t_cart:>17.3f} {t_ours / t_cart:>7.1f} "
-            f"{ours.n_leaves_:>7}"
+            f"{n_rows:>8} {t_ours:>9.3f} {ref['cpu_s']:>9.3f} {t_ours / ref['cpu_s']:>9.2f} "
+            f"{leaves:>9}/{ref['leaves']}"
         )
 
 

@@ -84,7 +84,10 @@ def run(args: argparse.Namespace) -> int:
         name=args.name,
     )
     elapsed = time.perf_counter() - start
-    path = save_dataset(dataset, args.out, format=args.format, overwrite=args.overwrite)
+    # The simulator's tables are valid by construction (tests/simulate validates them).
+    path = save_dataset(
+        dataset, args.out, format=args.format, overwrite=args.overwrite, validate=False
+    )
     print(
         f"{path}: {len(dataset.sessions)} sessions, {len(dataset.trials):,} trials, "
         f"{len(dataset.frames):,} frame rows simulated in {elapsed:.1f} s "

@@ -30,7 +30,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-SMALL = 1e-6
+from papa_analysis.decisions._scan import SMALL, numeric_cuts
+
 _LN2 = float(np.log(2.0))
 
 
@@ -214,28 +215,11 @@ def _running_records(values: np.ndarray) -> np.ndarray:
     return values[values > previous]
 
 
-def _first_record(values: np.ndarray) -> int:
-    """Where a scan keeping each value that beats the kept one (from 0) by SMALL ends."""
-    previous = np.maximum.accumulate(np.concatenate(([0.0], values[:-1])))
-    best, index = 0.0, -1
-    for i in np.flatnonzero(values > previous):
-        if values[i] - best > SMALL:
-            best, index = float(values[i]), int(i)
-    return index
-
-
-# Rows x attributes x classes held at once by the numeric search (bounds its memory).
-_CHUNK_CELLS = 4_000_000
-
-
 def numeric_splits(
     ctx: SplitContext, features: list[int], rows: np.ndarray, w: np.ndarray, total: float
 ) -> list[Split | None]:
     """The best binary cut of each numeric attribute at a node (None where none is
-    admissible), all attributes searched at once.
-
-    Each attribute is sorted once; cumulative class weights along the sorted rows give the
-    class weights left of every cut, from which the gains of all cuts follow in one pass.
+    admissible), searched by the compiled scan of :mod:`papa_analysis.decisions._scan`.
 
     Parameters
     ----------
@@ -254,88 +238,24 @@ def numeric_splits(
         Per attribute, the cut (not yet moved to a training value) with its gain and gain
         ratio.
     """
-    per_chunk = max(1, _CHUNK_CELLS // max(1, len(rows) * ctx.n_classes))
-    out: list[Split | None] = []
-    for start in range(0, len(features), per_chunk):
-        out += _numeric_chunk(ctx, features[start : start + per_chunk], rows, w, total)
-    return out
-
-
-def _numeric_chunk(
-    ctx: SplitContext, features: list[int], rows: np.ndarray, w: np.ndarray, total: float
-) -> list[Split | None]:
-    k = ctx.n_classes
-    values = ctx.X[np.ix_(rows, features)]
-    order = np.argsort(values, axis=0, kind="stable")  # missing values (NaN) sort last
-    xs = np.take_along_axis(values, order, axis=0)
-    known = ~np.isnan(xs)
-    n_known = known.sum(axis=0)
-    counts = np.zeros((*xs.shape, k))
-    row_index, column_index = np.indices(xs.shape)
-    counts[row_index, column_index, ctx.y[rows][order]] = np.where(known, w[order], 0.0)
-    cumulative = np.cumsum(counts, axis=0)
-    class_known = cumulative[-1]
-    known_weight = class_known.sum(axis=1)
-    min_split = 0.1 * known_weight / k
-    min_split = np.where(
-        min_split - ctx.min_num_obj < SMALL,
-        float(ctx.min_num_obj),
-        np.where(min_split - 25 > SMALL, 25.0, min_split),
+    if not features:
+        return []
+    found, gains, ratios, thresholds, dists = numeric_cuts(
+        ctx.X,
+        ctx.y,
+        rows,
+        w,
+        np.asarray(features, dtype=np.intp),
+        ctx.n_classes,
+        ctx.min_num_obj,
+        total,
     )
-    enough = (n_known > 0) & (n_known - 2 * min_split >= -SMALL)
-    left = cumulative[:-1]
-    left_weight = left.sum(axis=2)
-    # A cut lies between known neighbours more than 1e-5 apart (NaN compares False);
-    # position i cuts after sorted row i.
-    admissible = (
-        (xs[:-1] + 1e-5 < xs[1:])
-        & (left_weight - min_split > -SMALL)
-        & (known_weight - left_weight - min_split > -SMALL)
-        & enough
-    )
-    column, position = np.nonzero(admissible.T)  # by attribute, then by position
-    cut_left = left[position, column]
-    cut_weight = left_weight[position, column]
-    cut_known = known_weight[column]
-    sides = xlog2x(
-        np.hstack(
-            [
-                cut_weight[:, None],
-                cut_left,
-                (cut_known - cut_weight)[:, None],
-                class_known[column] - cut_left,
-            ]
-        )
-    )
-    entropy_after = (
-        sides[:, 0]
-        - sides[:, 1 : k + 1].sum(axis=1)
-        + sides[:, k + 1]
-        - sides[:, k + 2 :].sum(axis=1)
-    )
-    entropy_before = xlog2x(known_weight) - xlog2x(class_known).sum(axis=1)
-    gains = _info_gain(entropy_before[column], entropy_after, cut_known, total)
-    bounds = np.searchsorted(column, np.arange(len(features) + 1))
-    out: list[Split | None] = []
-    for j, feature in enumerate(features):
-        lo, hi = int(bounds[j]), int(bounds[j + 1])
-        if lo == hi:
-            out.append(None)
-            continue
-        best = _first_record(gains[lo:hi])
-        gain = (float(gains[lo + best]) if best >= 0 else 0.0) - np.log2(hi - lo) / total
-        if gain < SMALL:
-            out.append(None)
-            continue
-        cut = position[lo + best]
-        below, above = xs[cut, j], xs[cut + 1, j]
-        threshold = (below + above) / 2
-        if threshold == above:  # the midpoint of two adjacent doubles rounds up
-            threshold = below
-        dist = np.vstack([cut_left[lo + best], class_known[j] - cut_left[lo + best]])
-        ratio = _gain_ratio(float(gain), dist.sum(axis=1), float(known_weight[j]), total)
-        out.append(Split(feature, float(gain), ratio, float(threshold), dist))
-    return out
+    return [
+        Split(feature, float(gains[j]), float(ratios[j]), float(thresholds[j]), dists[j])
+        if found[j]
+        else None
+        for j, feature in enumerate(features)
+    ]
 
 
 def nominal_split(

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from functools import partial
 from typing import Any
 
+import numba as nb
 import numpy as np
 import pandas as pd
 from sklearn.base import clone
@@ -23,8 +24,49 @@ from papa_analysis.errors import InputError
 from papa_analysis.parallel import parallel_map
 from papa_analysis.scalars import is_integer
 
-_MULTIPLIER = 0x5DEECE66D
-_MASK = (1 << 48) - 1
+_MULTIPLIER = np.uint64(0x5DEECE66D)
+_ADDEND = np.uint64(0xB)
+_MASK = np.uint64((1 << 48) - 1)
+
+
+@nb.njit(cache=True)
+def _next_int(state: np.uint64, bound: int) -> tuple[np.uint64, int]:
+    """``Random.nextInt(bound)``: the new 48-bit state and the draw.
+
+    The state update wraps modulo 2**64 in unsigned arithmetic; masking to 48 bits then
+    gives Java's value, since 2**48 divides 2**64.
+    """
+    while True:
+        state = (state * _MULTIPLIER + _ADDEND) & _MASK
+        bits = np.int64(state >> np.uint64(17))  # Java's next(31)
+        if bound & -bound == bound:
+            return state, (bound * bits) >> 31
+        value = bits % bound
+        if bits - value + (bound - 1) < 2**31:  # Java's int-overflow rejection test
+            return state, value
+
+
+@nb.njit(cache=True)
+def _shuffle(order: np.ndarray, state: np.uint64) -> np.uint64:
+    """``Collections.shuffle``-style in-place shuffle (Weka's ``Instances.randomize``)."""
+    for j in range(order.size - 1, 0, -1):
+        state, k = _next_int(state, j + 1)
+        order[j], order[k] = order[k], order[j]
+    return state
+
+
+@nb.njit(cache=True)
+def _group_by_class(order: np.ndarray, y: np.ndarray) -> None:
+    """Weka's in-place grouping of rows by class (a swap pass per class, not a stable sort)."""
+    index = 1
+    n = order.size
+    while index < n:
+        first = y[order[index - 1]]
+        for j in range(index, n):
+            if y[order[j]] == first:
+                order[index], order[j] = order[j], order[index]
+                index += 1
+        index += 1
 
 
 class JavaRandom:
@@ -43,11 +85,7 @@ class JavaRandom:
     """
 
     def __init__(self, seed: int) -> None:
-        self._state = (seed ^ _MULTIPLIER) & _MASK
-
-    def _next(self, bits: int) -> int:
-        self._state = (self._state * _MULTIPLIER + 0xB) & _MASK
-        return self._state >> (48 - bits)
+        self._state = np.uint64((seed ^ int(_MULTIPLIER)) & int(_MASK))
 
     def next_int(self, bound: int) -> int:
         """A uniform integer in ``[0, bound)``, as ``Random.nextInt(bound)``.
@@ -62,32 +100,18 @@ class JavaRandom:
         int
             The draw.
         """
-        if bound & -bound == bound:
-            return (bound * self._next(31)) >> 31
-        while True:
-            bits = self._next(31)
-            value = bits % bound
-            if bits - value + (bound - 1) < 2**31:  # Java's int-overflow rejection test
-                return value
+        self._state, value = _next_int(self._state, bound)
+        return int(value)
 
+    def shuffle(self, order: np.ndarray) -> None:
+        """Shuffle an integer array in place as Weka randomises instances.
 
-def _shuffle(order: list[int], rng: JavaRandom) -> None:
-    for j in range(len(order) - 1, 0, -1):
-        k = rng.next_int(j + 1)
-        order[j], order[k] = order[k], order[j]
-
-
-def _group_by_class(order: list[int], y: np.ndarray) -> None:
-    """Weka's in-place grouping of rows by class (a swap pass per class, not a stable sort)."""
-    index = 1
-    n = len(order)
-    while index < n:
-        first = y[order[index - 1]]
-        for j in range(index, n):
-            if y[order[j]] == first:
-                order[index], order[j] = order[j], order[index]
-                index += 1
-        index += 1
+        Parameters
+        ----------
+        order : numpy.ndarray of int64
+            Shuffled in place.
+        """
+        self._state = _shuffle(order, self._state)
 
 
 def weka_folds(y: np.ndarray, n_folds: int, seed: int) -> list[tuple[np.ndarray, np.ndarray]]:
@@ -115,20 +139,17 @@ def weka_folds(y: np.ndarray, n_folds: int, seed: int) -> list[tuple[np.ndarray,
     """
     n = len(y)
     rng = JavaRandom(seed)
-    order = list(range(n))
-    _shuffle(order, rng)
-    _group_by_class(order, y)
-    dealt = [order[start::n_folds] for start in range(n_folds)]
-    order = [row for batch in dealt for row in batch]
+    order = np.arange(n, dtype=np.int64)
+    rng.shuffle(order)
+    _group_by_class(order, pd.factorize(np.asarray(y))[0].astype(np.int64))
+    order = np.concatenate([order[start::n_folds] for start in range(n_folds)])
     folds = []
     for fold in range(n_folds):
         size = n // n_folds + (1 if fold < n % n_folds else 0)
         first = fold * (n // n_folds) + min(fold, n % n_folds)
-        train = order[:first] + order[first + size :]
-        _shuffle(train, rng)
-        folds.append(
-            (np.array(train, dtype=np.intp), np.array(order[first : first + size], dtype=np.intp))
-        )
+        train = np.concatenate([order[:first], order[first + size :]])
+        rng.shuffle(train)
+        folds.append((train.astype(np.intp), order[first : first + size].astype(np.intp)))
     return folds
 
 

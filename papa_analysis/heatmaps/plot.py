@@ -41,7 +41,8 @@ class HeatmapPlot:
     histogram : Histogram2D
         The histogram shown.
     mesh : matplotlib.collections.QuadMesh
-        The coloured cells (``mesh.get_array()`` holds the counts, transposed to y by x).
+        The coloured cells (``mesh.get_array()`` holds the counts, transposed to y by x),
+        rasterised in vector output (one image at the saving dpi).
     outline : matplotlib.patches.Rectangle
         The table's outline.
     targets : dict of str to matplotlib.patches.Circle
@@ -137,7 +138,11 @@ def plot_heatmap(
         norm = LogNorm(vmin=1, vmax=top)
     levels = colormaps[cmap].resampled(n_colors)
     levels = levels.with_extremes(bad=levels(0))
-    mesh = ax.pcolormesh(hist.x_edges, hist.y_edges, values, cmap=levels, norm=norm)
+    # Tens of thousands of cells as vector quads make multi-megabyte SVGs; rasterised, the
+    # mesh is one image inside the vector frame (axes, circles and text stay vector).
+    mesh = ax.pcolormesh(
+        hist.x_edges, hist.y_edges, values, cmap=levels, norm=norm, rasterized=True
+    )
     layout = draw_layout(ax, geometry, rest_color="white")
     if title is not None:
         ax.set_title(title)

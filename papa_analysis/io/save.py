@@ -31,10 +31,12 @@ def save_dataset(
     *,
     format: Literal["parquet", "csv"] = "parquet",
     overwrite: bool = False,
+    validate: bool = True,
 ) -> Path:
     """Write ``dataset`` as a dataset folder (``datapackage.json`` plus one file per table).
 
-    The tables are validated first; an invalid dataset is not written. Output goes to a
+    The tables are validated first (unless ``validate=False``); an invalid dataset is not
+    written. Output goes to a
     temporary folder beside ``path`` and is moved into place only when complete, so a failure
     never leaves a partial dataset. Frames are partitioned by session
     (``frames/session_id=<id>.parquet``) and stored sorted by block, trial, point and time.
@@ -49,6 +51,10 @@ def save_dataset(
         File format of the tables.
     overwrite : bool
         Replace an existing folder at ``path``.
+    validate : bool, default True
+        Check the tables against the schema before writing. ``False`` is for tables the
+        toolkit has just built itself (the simulator, whose output the test suite
+        validates), where a second check only costs time (seconds on a large study).
 
     Returns
     -------
@@ -83,9 +89,10 @@ def save_dataset(
         raise InputError(
             f"save_dataset: {target} already exists (pass overwrite=True to replace it)"
         )
-    problems = validate_tables(dataset)
-    if any(p.severity == "error" for p in problems):
-        raise DatasetError(f"{dataset.meta.name} (in memory)", problems)
+    if validate:
+        problems = validate_tables(dataset)
+        if any(p.severity == "error" for p in problems):
+            raise DatasetError(f"{dataset.meta.name} (in memory)", problems)
     target.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=target.parent))
     try:

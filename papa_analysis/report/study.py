@@ -74,7 +74,7 @@ def ensure_default_study(path: str | Path, *, seed: int, jobs: int | None = None
         except json.JSONDecodeError:
             pass  # a damaged stamp only means simulating again
     dataset = simulate_study(seed=seed, jobs=jobs, progress=True, name="default-study")
-    save_dataset(dataset, target, overwrite=True)
+    save_dataset(dataset, target, overwrite=True, validate=False)
     stamp.write_text(json.dumps(wanted, indent=2) + "\n")
     return True
 

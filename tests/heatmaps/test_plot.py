@@ -34,6 +34,21 @@ def test_draws_counts_table_targets_and_rests(ax):
     assert out.colorbar is not None and out.mesh.norm.vmax == hist.counts.max()
 
 
+def test_vector_output_holds_the_mesh_as_one_image_not_quads(tmp_path):
+    hist = synthetic_histogram(0, "figure8", n_trials=40)
+    sizes = {}
+    for colorbar in (False, True):
+        out = plot_heatmap(hist, colorbar=colorbar)
+        path = tmp_path / f"figure8-{colorbar}.svg"
+        out.ax.figure.savefig(path, bbox_inches="tight")
+        plt.close(out.ax.figure)
+        sizes[colorbar] = path.stat().st_size
+        if not colorbar:  # the colour bar is drawn as an image by matplotlib itself
+            assert path.read_text().count("<image") == 1
+    assert out.mesh.get_rasterized()
+    assert max(sizes.values()) < 1_000_000, sizes  # 150 x 133 quads as paths: ~2 MB
+
+
 def test_options_colours_log_scale_and_new_figure():
     hist = synthetic_histogram(1, (30, 20), n_trials=5)
     out = plot_heatmap(hist, n_colors=16, colorbar=False, title="pair S01, block 2")

@@ -311,6 +311,14 @@ def test_save_refuses_invalid_tables_and_writes_nothing(tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
+def test_save_without_validation_writes_trusted_tables_unchecked(tmp_path):
+    ds = load_dataset(EXAMPLE)
+    broken = ds.with_tables(sessions=ds.sessions.assign(condition="XX"))
+    save_dataset(broken, tmp_path / "out", validate=False)  # the check is skipped, not moved
+    with pytest.raises(DatasetError, match="value 'XX'"):
+        load_dataset(tmp_path / "out")
+
+
 def test_save_does_not_overwrite_by_default(tmp_path):
     ds = load_dataset(EXAMPLE)
     save_dataset(ds, tmp_path / "out")
