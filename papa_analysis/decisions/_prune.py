@@ -92,7 +92,7 @@ class Pruner:
         if node.is_leaf:
             return self._estimated(class_weights(self.y[rows], w, self.n_classes))
         refit = node_distribution(node, self.X, self.y, rows, w, self.n_classes)
-        parts = split_rows(node, refit, self.X, rows, w)
+        parts, _ = split_rows(node, refit, self.X, rows, w)
         total = 0.0
         for child, (r, pw) in zip(
             node.children, parts, strict=True
@@ -108,7 +108,7 @@ class Pruner:
             if abs(w.sum()) >= SMALL:
                 node.empty = False
             return
-        parts = split_rows(node, node.dist, self.X, rows, w)
+        parts, _ = split_rows(node, node.dist, self.X, rows, w)
         for child, (r, pw) in zip(node.children, parts, strict=True):
             self.refit(child, r, pw)
 

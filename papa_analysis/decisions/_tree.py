@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from papa_analysis.decisions._route import branches, route
 from papa_analysis.decisions._split import SMALL, SplitContext, add_unknowns, select_split
 
 
@@ -79,14 +80,9 @@ def class_weights(y: np.ndarray, w: np.ndarray, n_classes: int) -> np.ndarray:
     return np.bincount(y, weights=w, minlength=n_classes)
 
 
-def branch_of(node: Node, x: np.ndarray) -> np.ndarray:
-    """Branch index of each value under the node's test, -1 where the value is missing."""
-    missing = np.isnan(x)
-    if np.isnan(node.threshold):
-        branch = np.where(missing, -1.0, x)
-    else:
-        branch = np.where(missing, -1.0, (x > node.threshold).astype(float))
-    return branch.astype(np.intp)
+def branch_of(node: Node, X: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """Branch index of each row under the node's test, -1 where the value is missing."""
+    return branches(X, node.feature, node.threshold, rows)
 
 
 def _shares(dist: np.ndarray) -> np.ndarray:
@@ -96,7 +92,7 @@ def _shares(dist: np.ndarray) -> np.ndarray:
 
 def split_rows(
     node: Node, dist: np.ndarray, X: np.ndarray, rows: np.ndarray, w: np.ndarray
-) -> list[tuple[np.ndarray, np.ndarray]]:
+) -> tuple[list[tuple[np.ndarray, np.ndarray]], bool]:
     """Send weighted rows down the node's test; missing values split by ``dist``'s shares.
 
     Parameters
@@ -112,21 +108,18 @@ def split_rows(
 
     Returns
     -------
-    list of (rows, weights)
-        One pair per branch.
+    parts : list of (rows, weights)
+        One pair per branch: its rows with a known value, then (if its share exceeds
+        ``SMALL``) the rows with a missing value, weighted by the share.
+    one_branch : bool
+        Whether every known value went down the same branch.
     """
-    branch = branch_of(node, X[rows, node.feature])
-    missing = branch < 0
-    rows_missing, w_missing = rows[missing], w[missing]
-    parts = []
-    for i, share in enumerate(_shares(dist)):
-        here = branch == i
-        part_rows, part_w = rows[here], w[here]
-        if rows_missing.size and share > SMALL:
-            part_rows = np.concatenate([part_rows, rows_missing])
-            part_w = np.concatenate([part_w, w_missing * share])
-        parts.append((part_rows, part_w))
-    return parts
+    out_rows, out_w, bounds, known = route(X, node.feature, node.threshold, rows, w, _shares(dist))
+    parts = [
+        (out_rows[bounds[i] : bounds[i + 1]], out_w[bounds[i] : bounds[i + 1]])
+        for i in range(len(bounds) - 1)
+    ]
+    return parts, int(np.count_nonzero(known)) == 1
 
 
 def node_distribution(
@@ -154,7 +147,7 @@ def node_distribution(
     """
     if node.is_leaf:
         return class_weights(y[rows], w, n_classes)[None, :]
-    branch = branch_of(node, X[rows, node.feature])
+    branch = branch_of(node, X, rows)
     known = branch >= 0
     n_branches = len(node.dist)
     cells = branch[known] * n_classes + y[rows][known]
@@ -182,21 +175,15 @@ def grow(ctx: SplitContext, rows: np.ndarray, w: np.ndarray) -> Node:
     if split is None:
         return Node(weights[None, :], rows, w, empty=abs(w.sum()) < SMALL)
     node = Node(split.dist, rows, w, split.feature, split.threshold)
-    if _one_branch(node, ctx.X, rows):
+    parts, one_branch = split_rows(node, node.dist, ctx.X, rows, w)
+    if one_branch:
         # The cut, moved to a training value of the whole set (as J48 moves it), can fall
         # below every value at this node when values closer than J48's 1e-6 tolerance
         # differ (e.g. 0.295 and 0.29500000000000004): every row then goes one way and J48
         # itself would recurse without end. Such a node is a leaf.
         return Node(weights[None, :], rows, w, empty=abs(w.sum()) < SMALL)
-    node.children = [grow(ctx, r, pw) for r, pw in split_rows(node, node.dist, ctx.X, rows, w)]
+    node.children = [grow(ctx, r, pw) for r, pw in parts]
     return node
-
-
-def _one_branch(node: Node, X: np.ndarray, rows: np.ndarray) -> bool:
-    """Whether the node's test sends every known value of its rows down the same branch."""
-    branch = branch_of(node, X[rows, node.feature])
-    known = branch[branch >= 0]
-    return known.size > 0 and bool(np.all(known == known[0]))
 
 
 def _class_probability(dist: np.ndarray, branch: int) -> np.ndarray:
@@ -228,7 +215,7 @@ def accumulate_probabilities(
     if node.is_leaf:
         out[rows] += w[:, None] * _class_probability(node.dist, 0)[None, :]
         return
-    branch = branch_of(node, X[rows, node.feature])
+    branch = branch_of(node, X, rows)
     missing = branch < 0
     shares = _shares(node.dist)
     for i, child in enumerate(node.children):

@@ -206,12 +206,132 @@ def _header_like(X: Any, y: Any) -> tuple[Any, Any]:
     return X, labels.reset_index(drop=True)
 
 
-def _fit_fold(
-    fold: tuple[np.ndarray, np.ndarray], estimator: Any, X: Any, y: pd.Series
-) -> np.ndarray:
-    train, test = fold
-    model = clone(estimator).fit(_row_subset(X, train), y.iloc[train])
+@dataclass(frozen=True)
+class WekaSplits:
+    """Data with value lists fixed on all rows, and Weka's folds of it.
+
+    Cross-validations of any subset of the columns share one of these (the folds depend
+    only on the labels, their order and the seed), so their fold fits can run in one pool.
+
+    Parameters
+    ----------
+    X : pandas.DataFrame or numpy.ndarray
+        The features, nominal columns categorical with all their values.
+    labels : pandas.Series
+        The class labels, categorical when they can be ordered.
+    folds : list of (train_rows, test_rows)
+        As :func:`weka_folds`.
+    """
+
+    X: Any
+    labels: pd.Series
+    folds: list[tuple[np.ndarray, np.ndarray]]
+
+
+def weka_splits(X: Any, y: Any, n_folds: int, random_state: Any) -> WekaSplits:
+    """Check the inputs of a cross-validation, fix value lists and draw Weka's folds.
+
+    Parameters
+    ----------
+    X, y, n_folds, random_state
+        As :func:`cross_validate_weka`.
+
+    Returns
+    -------
+    WekaSplits
+
+    Raises
+    ------
+    InputError
+        As :func:`cross_validate_weka`.
+    """
+    n_rows = len(X)
+    if not is_integer(n_folds):
+        raise InputError(f"n_folds: must be an integer, got {n_folds!r}")
+    if not 2 <= n_folds <= n_rows:
+        raise InputError(
+            f"n_folds: must be between 2 and the number of rows ({n_rows}), got {n_folds}"
+        )
+    if y is not None and np.ndim(y) != 1:
+        raise InputError(f"y: expected one label per row (1-D), got shape {np.shape(y)}")
+    if y is None or len(y) != n_rows:
+        got = "None" if y is None else f"{len(y)} labels"
+        raise InputError(f"y: got {got} but X has {n_rows} rows; they must match")
+    seed = weka_seed(random_state)
+    X, labels = _header_like(X, y)
+    if labels.isna().any():
+        bad = np.flatnonzero(labels.isna().to_numpy())[:5].tolist()
+        raise InputError(f"y: missing class label (NaN/None) at row(s) {bad}")
+    codes = (
+        labels.cat.codes.to_numpy()
+        if isinstance(labels.dtype, pd.CategoricalDtype)
+        else labels.to_numpy()
+    )
+    return WekaSplits(X, labels, weka_folds(codes, n_folds, seed))
+
+
+def fit_fold(task: tuple[list[str] | None, int], estimator: Any, splits: WekaSplits) -> np.ndarray:
+    """Fit a clone of ``estimator`` on one fold's training rows and predict its test rows.
+
+    Parameters
+    ----------
+    task : (columns, fold)
+        The columns of ``splits.X`` to use (None: all) and the fold's index.
+    estimator : scikit-learn classifier
+        Cloned, never fitted itself.
+    splits : WekaSplits
+        The data and folds.
+
+    Returns
+    -------
+    numpy.ndarray of object
+        Predicted labels of the fold's test rows.
+    """
+    columns, fold = task
+    X = splits.X if columns is None else splits.X[columns]
+    train, test = splits.folds[fold]
+    model = clone(estimator).fit(_row_subset(X, train), splits.labels.iloc[train])
     return np.asarray(model.predict(_row_subset(X, test)), dtype=object)
+
+
+def pooled_result(splits: WekaSplits, predicted: list[np.ndarray]) -> CVResult:
+    """The cross-validation's outcome from each fold's predictions (in fold order).
+
+    Parameters
+    ----------
+    splits : WekaSplits
+        The data and folds predicted.
+    predicted : list of numpy.ndarray
+        :func:`fit_fold`'s output for every fold.
+
+    Returns
+    -------
+    CVResult
+    """
+    labels, folds = splits.labels, splits.folds
+    n_rows = len(labels)
+    truth = labels.to_numpy(dtype=object)
+    fold_of = np.empty(n_rows, dtype=np.intp)
+    y_pred = np.empty(n_rows, dtype=object)
+    fold_rows = []
+    for fold, ((train, test), pred) in enumerate(zip(folds, predicted, strict=True)):
+        fold_of[test] = fold
+        y_pred[test] = pred
+        n_correct = int((pred == truth[test]).sum())
+        fold_rows.append((fold, len(train), len(test), n_correct, n_correct / len(test)))
+    correct = y_pred == truth
+    table = pd.DataFrame(fold_rows, columns=["fold", "n_train", "n_test", "n_correct", "accuracy"])
+    predictions = pd.DataFrame(
+        {
+            "row": np.arange(n_rows),
+            "fold": fold_of,
+            "y_true": truth,
+            "y_pred": y_pred,
+            "correct": correct,
+        }
+    )
+    n_correct = int(correct.sum())
+    return CVResult(n_correct / n_rows, n_correct, n_rows, table, predictions)
 
 
 def cross_validate_weka(
@@ -268,54 +388,13 @@ def cross_validate_weka(
     >>> result.n_correct, result.n_total, result.folds["n_test"].tolist()
     (39, 40, [8, 8, 8, 8, 8])
     """
-    n_rows = len(X)
-    if not is_integer(n_folds):
-        raise InputError(f"n_folds: must be an integer, got {n_folds!r}")
-    if not 2 <= n_folds <= n_rows:
-        raise InputError(
-            f"n_folds: must be between 2 and the number of rows ({n_rows}), got {n_folds}"
-        )
-    if y is not None and np.ndim(y) != 1:
-        raise InputError(f"y: expected one label per row (1-D), got shape {np.shape(y)}")
-    if y is None or len(y) != n_rows:
-        got = "None" if y is None else f"{len(y)} labels"
-        raise InputError(f"y: got {got} but X has {n_rows} rows; they must match")
-    seed = weka_seed(random_state)
-    X, labels = _header_like(X, y)
-    if labels.isna().any():
-        bad = np.flatnonzero(labels.isna().to_numpy())[:5].tolist()
-        raise InputError(f"y: missing class label (NaN/None) at row(s) {bad}")
-    codes = (
-        labels.cat.codes.to_numpy()
-        if isinstance(labels.dtype, pd.CategoricalDtype)
-        else labels.to_numpy()
-    )
-    folds = weka_folds(codes, n_folds, seed)
+    splits = weka_splits(X, y, n_folds, random_state)
     predicted = parallel_map(
-        partial(_fit_fold, estimator=estimator, X=X, y=labels), folds, jobs=jobs
+        partial(fit_fold, estimator=estimator, splits=splits),
+        [(None, fold) for fold in range(len(splits.folds))],
+        jobs=jobs,
     )
-    truth = labels.to_numpy(dtype=object)
-    fold_of = np.empty(n_rows, dtype=np.intp)
-    y_pred = np.empty(n_rows, dtype=object)
-    fold_rows = []
-    for fold, ((train, test), pred) in enumerate(zip(folds, predicted, strict=True)):
-        fold_of[test] = fold
-        y_pred[test] = pred
-        n_correct = int((pred == truth[test]).sum())
-        fold_rows.append((fold, len(train), len(test), n_correct, n_correct / len(test)))
-    correct = y_pred == truth
-    table = pd.DataFrame(fold_rows, columns=["fold", "n_train", "n_test", "n_correct", "accuracy"])
-    predictions = pd.DataFrame(
-        {
-            "row": np.arange(n_rows),
-            "fold": fold_of,
-            "y_true": truth,
-            "y_pred": y_pred,
-            "correct": correct,
-        }
-    )
-    n_correct = int(correct.sum())
-    return CVResult(n_correct / n_rows, n_correct, n_rows, table, predictions)
+    return pooled_result(splits, predicted)
 
 
 def weka_seed(random_state: Any) -> int:

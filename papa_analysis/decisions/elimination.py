@@ -26,7 +26,14 @@ import pandas as pd
 
 from papa_analysis.decisions._split import max_index
 from papa_analysis.decisions.c45 import C45Classifier
-from papa_analysis.decisions.crossval import CVResult, cross_validate_weka, weka_folds, weka_seed
+from papa_analysis.decisions.crossval import (
+    CVResult,
+    WekaSplits,
+    fit_fold,
+    pooled_result,
+    weka_seed,
+    weka_splits,
+)
 from papa_analysis.errors import InputError
 from papa_analysis.parallel import parallel_map
 from papa_analysis.scalars import is_finite_number, is_integer
@@ -69,37 +76,46 @@ class EliminationResult:
     trials: pd.DataFrame
 
 
-def _leaf_accuracy(codes: np.ndarray, n_classes: int, n_folds: int, seed: int) -> float:
+def _leaf_accuracy(splits: WekaSplits) -> float:
     """CV accuracy of a tree without attributes: each fold predicts its majority class."""
+    codes, classes = _target_codes(splits.labels)
     correct = 0
-    for train, test in weka_folds(codes, n_folds, seed):
-        majority = max_index(np.bincount(codes[train], minlength=n_classes).astype(float))
+    for train, test in splits.folds:
+        majority = max_index(np.bincount(codes[train], minlength=len(classes)).astype(float))
         correct += int((codes[test] == majority).sum())
     return correct / len(codes)
 
 
 @dataclass(frozen=True)
 class _Evaluator:
-    X: pd.DataFrame
-    y: Any
+    """Cross-validations of column subsets on shared folds, their fold fits in one pool."""
+
+    splits: WekaSplits
     estimator: C45Classifier
-    n_folds: int
-    seed: int
+    jobs: int | None
+    progress: str | None
+
+    def cv_many(self, subsets: list[list[str]]) -> list[tuple[float, CVResult | None]]:
+        n_folds = len(self.splits.folds)
+        tasks = [(subset, fold) for subset in subsets if subset for fold in range(n_folds)]
+        predicted = parallel_map(
+            partial(fit_fold, estimator=self.estimator, splits=self.splits),
+            tasks,
+            jobs=self.jobs,
+            progress=self.progress,
+        )
+        out: list[tuple[float, CVResult | None]] = []
+        for subset in subsets:
+            if not subset:
+                out.append((_leaf_accuracy(self.splits), None))
+                continue
+            result = pooled_result(self.splits, predicted[:n_folds])
+            predicted = predicted[n_folds:]
+            out.append((result.accuracy, result))
+        return out
 
     def cv(self, features: list[str]) -> tuple[float, CVResult | None]:
-        if not features:
-            codes, classes = _target_codes(self.y)
-            return _leaf_accuracy(codes, len(classes), self.n_folds, self.seed), None
-        result = cross_validate_weka(
-            self.estimator, self.X[features], self.y, self.n_folds, self.seed
-        )
-        return result.accuracy, result
-
-
-def _without(
-    feature: str, features: list[str], evaluator: _Evaluator
-) -> tuple[float, CVResult | None]:
-    return evaluator.cv([f for f in features if f != feature])
+        return self.cv_many([features])[0]
 
 
 def _target_codes(y: Any) -> tuple[np.ndarray, np.ndarray]:
@@ -167,9 +183,10 @@ def eliminate_attributes(
     min_features : int, default 1
         The accuracy rule stops when this many attributes remain.
     jobs : int, optional
-        Worker processes for the removals tried in a round (default 1; None: all cores).
+        Worker processes for the fold fits (default 1; None: all cores). The folds of
+        every removal tried in a round go to one pool.
     progress : str, optional
-        Label of a progress bar over the removals of each round.
+        Label of a progress bar over the fold fits of each cross-validation round.
 
     Returns
     -------
@@ -197,7 +214,7 @@ def eliminate_attributes(
     """
     X, seed = _check(X, threshold, min_features, random_state)
     estimator = C45Classifier(confidence_factor=confidence_factor, min_num_obj=min_num_obj)
-    evaluator = _Evaluator(X, y, estimator, n_folds, seed)
+    evaluator = _Evaluator(weka_splits(X, y, n_folds, seed), estimator, jobs, progress)
     current = list(X.columns)
     accuracy, cv = evaluator.cv(current)
     steps: list[tuple[int, str, str, float, float, float]] = []
@@ -219,12 +236,8 @@ def eliminate_attributes(
             continue
         if len(current) <= min_features:
             break
-        results = parallel_map(
-            partial(_without, features=current, evaluator=evaluator),
-            current,
-            jobs=jobs,
-            progress=progress,
-        )
+        # every removal's folds in one pool, so no core idles while a round ends
+        results = evaluator.cv_many([[g for g in current if g != f] for f in current])
         without = [a for a, _ in results]
         changes = [a - accuracy for a in without]
         pick = int(np.argmin(np.abs(changes)))

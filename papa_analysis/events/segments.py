@@ -120,6 +120,21 @@ class _HandTrack:
         lo, hi = np.searchsorted(self.trial, [trial, trial + 1])
         return slice(int(lo), int(hi))
 
+    def _window(self, trial: int, start: float, start_side: str, end: float) -> slice:
+        """The samples of ``_slice(trial)`` from ``start`` (searched on ``start_side``) to
+        before ``end`` (exclusive, ``side="left"``) when the block shares one clock, else
+        the trial's samples.
+
+        On a shared clock a departure or arrival never looks outside its two events (every
+        index it returns is clamped to them), so narrowing the search to them gives the same
+        sample while costing the events' span instead of the whole block per trial.
+        """
+        if not self.block_clock:
+            return self._slice(trial)
+        lo = int(np.searchsorted(self.time, start, side=start_side))
+        hi = int(np.searchsorted(self.time, end, side="left"))
+        return slice(lo, max(lo, hi))
+
     def departure(self, trial: int, before: float, after: float) -> float | None:
         """Onset of the movement that left rest for an event at ``before``.
 
@@ -128,7 +143,8 @@ class _HandTrack:
         it and ``before``, not earlier than ``after`` nor than the start of that stay at
         rest.
         """
-        sl = self._slice(trial)
+        # (after, before]: the window ends at the first sample after ``before``
+        sl = self._window(trial, after, "right", np.nextafter(before, np.inf))
         time, rest, speed = self.time[sl], self.at_rest[sl], self.speed[sl]
         at = np.flatnonzero(rest & (time > after) & (time <= before))
         if at.size == 0:
@@ -150,7 +166,7 @@ class _HandTrack:
         offset of the fastest movement between ``after`` and it, not later than ``before``
         nor than the end of that stay at rest.
         """
-        sl = self._slice(trial)
+        sl = self._window(trial, after, "left", before)
         time, rest, speed = self.time[sl], self.at_rest[sl], self.speed[sl]
         at = np.flatnonzero(rest & (time > after) & (time < before))
         if at.size == 0:

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from pandas.api.types import union_categoricals
 
 from papa_analysis.errors import InputError
 from papa_analysis.io.checks import Origin, check_frames, check_keys, coerce_table
@@ -206,7 +207,7 @@ def _read_resource(
             typed = typed[[c for c in typed.columns if c in wanted_cols]]
         problems += found
         if part_session is not None and "session_id" in typed:
-            stray = (typed["session_id"].astype(object) != part_session).to_numpy()
+            stray = _differs(typed["session_id"], part_session)
             if stray.any():
                 problems.append(
                     Origin.single(rel).locate(
@@ -231,12 +232,37 @@ def _read_resource(
 
 
 def _concat(parts: list[pd.DataFrame]) -> pd.DataFrame:
-    """Concatenate partitions, keeping categorical columns categorical."""
-    out = pd.concat(parts, ignore_index=True)
-    for col in parts[0].columns:
-        if isinstance(parts[0][col].dtype, pd.CategoricalDtype) and out[col].dtype != "category":
-            out[col] = out[col].astype("category")
-    return out
+    """Concatenate partitions, keeping categorical columns categorical.
+
+    Partitions hold different categories (one session id each); pandas would fall back to
+    one Python object per row for those columns, so the categoricals are joined on the
+    union of their categories (sorted, as pandas sorts them when building from text).
+    """
+    categorical = [
+        col
+        for col in parts[0].columns
+        if all(isinstance(p[col].dtype, pd.CategoricalDtype) for p in parts if col in p)
+    ]
+    joined = {
+        col: pd.Series(union_categoricals([p[col] for p in parts], sort_categories=True), name=col)
+        for col in categorical
+    }
+    out = pd.concat([p.drop(columns=categorical) for p in parts], ignore_index=True)
+    for col in categorical:
+        out[col] = joined[col]
+    return out[list(parts[0].columns)]
+
+
+def _differs(values: pd.Series, value: str) -> np.ndarray:
+    """``values != value`` per row (missing counts as different), without materialising a
+    categorical's rows as Python objects."""
+    if isinstance(values.dtype, pd.CategoricalDtype):
+        codes = values.cat.codes.to_numpy()
+        same = np.asarray(values.cat.categories == value, dtype=bool)
+        if not same.any():
+            return np.ones(len(values), dtype=bool)
+        return (codes < 0) | ~same[np.maximum(codes, 0)]
+    return (values.astype(object) != value).to_numpy()
 
 
 def _cross_checks(

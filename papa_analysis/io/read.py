@@ -15,6 +15,7 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+from papa_analysis.io.checks import CATEGORICAL_TABLES
 from papa_analysis.io.problems import Problem
 
 BOM = b"\xef\xbb\xbf"
@@ -55,14 +56,28 @@ def _read_parquet(
     path: Path, table: str, rel: str, columns: Sequence[str] | None
 ) -> tuple[pd.DataFrame | None, list[Problem]]:
     try:
-        schema_names = pq.read_schema(path).names
-        wanted = None if columns is None else [c for c in columns if c in schema_names]
-        arrow = pq.read_table(path, columns=wanted)
+        schema = pq.read_schema(path)
+        wanted = None if columns is None else [c for c in columns if c in schema.names]
+        # Text columns of a categorical table (frames: session, point, holder) are read as
+        # dictionaries, so they arrive as pandas categoricals without one Python string per
+        # row; other tables keep plain text.
+        text = [
+            f.name
+            for f in schema
+            if table in CATEGORICAL_TABLES
+            and (pa.types.is_string(f.type) or pa.types.is_large_string(f.type))
+            and (wanted is None or f.name in wanted)
+        ]
+        arrow = pq.read_table(path, columns=wanted, read_dictionary=text or None)
     except (pa.ArrowException, OSError) as exc:
         return None, [
             Problem(table, rel, f"cannot read the Parquet file (truncated or not Parquet?): {exc}")
         ]
-    return arrow.to_pandas(), []
+    frame = arrow.to_pandas()
+    for name in text:
+        # categories sorted, as pandas orders them when it builds a categorical from text
+        frame[name] = frame[name].cat.reorder_categories(sorted(frame[name].cat.categories))
+    return frame, []
 
 
 def _read_csv(
