@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import platform
 import shutil
 import statistics
@@ -50,15 +51,19 @@ def repeats_for(n_rows: int) -> int:
     return 5 if n_rows <= 3_000 else 3 if n_rows <= 30_000 else 1
 
 
-def first_call_seconds() -> float:
-    """A fresh process's first fit on 300 rows: import plus numba loading (or compiling)."""
+def first_call_seconds(cache_dir: str | None = None) -> float:
+    """A fresh process's import and first fit on 300 rows, loading numba's cached machine
+    code, or compiling it when ``cache_dir`` is an empty numba cache (a first run)."""
     code = (
         "import time; t = time.perf_counter(); import numpy as np; "
         "from papa_analysis.decisions import C45Classifier; "
         "X = np.random.default_rng(0).normal(size=(300, 3)); "
         "C45Classifier().fit(X, X[:, 0] > 0); print(time.perf_counter() - t)"
     )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    env = dict(os.environ, **({"NUMBA_CACHE_DIR": cache_dir} if cache_dir else {}))
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env
+    )
     return float(out.stdout.strip())
 
 
@@ -142,7 +147,12 @@ def main() -> None:
     else:
         j48 = json.loads(STORED.read_text())["sizes"]
         source = f"stored in {STORED} (no Java/Weka here)"
-    print(f"fresh process, import + first 300-row fit: {first_call_seconds():.2f} s")
+    with tempfile.TemporaryDirectory() as empty_cache:
+        cold = first_call_seconds(empty_cache)
+    print(
+        f"fresh process, import + first 300-row fit: {first_call_seconds():.2f} s with numba's "
+        f"cache, {cold:.2f} s compiling (the very first run after installing)"
+    )
     print(f"J48 figures: {source}")
     print(f"{'rows':>8} {'ours (s)':>9} {'J48 (s)':>9} {'ours/J48':>9} {'leaves ours/J48':>16}")
     for n_rows in sizes:
