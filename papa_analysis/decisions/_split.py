@@ -314,6 +314,8 @@ def add_unknowns(dist: np.ndarray, y_missing: np.ndarray, w_missing: np.ndarray)
     numpy.ndarray
         The distribution including the missing rows (uniform shares if ``dist`` is empty).
     """
+    if y_missing.size == 0:  # the common case: adding zero shares changes nothing
+        return dist.copy()
     known = dist.sum()
     shares = dist.sum(axis=1) / known if abs(known) >= SMALL else np.full(len(dist), 1 / len(dist))
     missing = np.bincount(y_missing, weights=w_missing, minlength=dist.shape[1])
