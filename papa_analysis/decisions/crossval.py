@@ -21,10 +21,52 @@ from sklearn.base import clone
 
 from papa_analysis.errors import InputError
 from papa_analysis.inputs import RandomState, check_integer, check_random_state, is_integer
+from papa_analysis.jit import njit_cached
 from papa_analysis.parallel import parallel_map
 
-_MULTIPLIER = 0x5DEECE66D
-_MASK = (1 << 48) - 1
+_MULTIPLIER = np.uint64(0x5DEECE66D)
+_ADDEND = np.uint64(0xB)
+_MASK = np.uint64((1 << 48) - 1)
+
+
+@njit_cached
+def _next_int(state: np.uint64, bound: int) -> tuple[np.uint64, int]:
+    """``Random.nextInt(bound)``: the new 48-bit state and the draw.
+
+    The state update wraps modulo 2**64 in unsigned arithmetic; masking to 48 bits then
+    gives Java's value, since 2**48 divides 2**64.
+    """
+    while True:
+        state = (state * _MULTIPLIER + _ADDEND) & _MASK
+        bits = np.int64(state >> np.uint64(17))  # Java's next(31)
+        if bound & -bound == bound:
+            return state, (bound * bits) >> 31
+        value = bits % bound
+        if bits - value + (bound - 1) < 2**31:  # Java's int-overflow rejection test
+            return state, value
+
+
+@njit_cached
+def _shuffle(order: np.ndarray, state: np.uint64) -> np.uint64:
+    """``Collections.shuffle``-style in-place shuffle (Weka's ``Instances.randomize``)."""
+    for j in range(order.size - 1, 0, -1):
+        state, k = _next_int(state, j + 1)
+        order[j], order[k] = order[k], order[j]
+    return state
+
+
+@njit_cached
+def _group_by_class(order: np.ndarray, y: np.ndarray) -> None:
+    """Weka's in-place grouping of rows by class (a swap pass per class, not a stable sort)."""
+    index = 1
+    n = order.size
+    while index < n:
+        first = y[order[index - 1]]
+        for j in range(index, n):
+            if y[order[j]] == first:
+                order[index], order[j] = order[j], order[index]
+                index += 1
+        index += 1
 
 
 class JavaRandom:
@@ -43,11 +85,7 @@ class JavaRandom:
     """
 
     def __init__(self, seed: int) -> None:
-        self._state = (seed ^ _MULTIPLIER) & _MASK
-
-    def _next(self, bits: int) -> int:
-        self._state = (self._state * _MULTIPLIER + 0xB) & _MASK
-        return self._state >> (48 - bits)
+        self._state = np.uint64((seed ^ int(_MULTIPLIER)) & int(_MASK))
 
     def next_int(self, bound: int) -> int:
         """A uniform integer in ``[0, bound)``, as ``Random.nextInt(bound)``.
@@ -62,32 +100,18 @@ class JavaRandom:
         int
             The draw.
         """
-        if bound & -bound == bound:
-            return (bound * self._next(31)) >> 31
-        while True:
-            bits = self._next(31)
-            value = bits % bound
-            if bits - value + (bound - 1) < 2**31:  # Java's int-overflow rejection test
-                return value
+        self._state, value = _next_int(self._state, bound)
+        return int(value)
 
+    def shuffle(self, order: np.ndarray) -> None:
+        """Shuffle an integer array in place as Weka randomises instances.
 
-def _shuffle(order: list[int], rng: JavaRandom) -> None:
-    for j in range(len(order) - 1, 0, -1):
-        k = rng.next_int(j + 1)
-        order[j], order[k] = order[k], order[j]
-
-
-def _group_by_class(order: list[int], y: np.ndarray) -> None:
-    """Weka's in-place grouping of rows by class (a swap pass per class, not a stable sort)."""
-    index = 1
-    n = len(order)
-    while index < n:
-        first = y[order[index - 1]]
-        for j in range(index, n):
-            if y[order[j]] == first:
-                order[index], order[j] = order[j], order[index]
-                index += 1
-        index += 1
+        Parameters
+        ----------
+        order : numpy.ndarray of int64
+            Shuffled in place.
+        """
+        self._state = _shuffle(order, self._state)
 
 
 def weka_folds(
@@ -117,20 +141,17 @@ def weka_folds(
     """
     n = len(y)
     rng = JavaRandom(weka_seed(random_state))
-    order = list(range(n))
-    _shuffle(order, rng)
-    _group_by_class(order, y)
-    dealt = [order[start::n_folds] for start in range(n_folds)]
-    order = [row for batch in dealt for row in batch]
+    order = np.arange(n, dtype=np.int64)
+    rng.shuffle(order)
+    _group_by_class(order, pd.factorize(np.asarray(y))[0].astype(np.int64))
+    order = np.concatenate([order[start::n_folds] for start in range(n_folds)])
     folds = []
     for fold in range(n_folds):
         size = n // n_folds + (1 if fold < n % n_folds else 0)
         first = fold * (n // n_folds) + min(fold, n % n_folds)
-        train = order[:first] + order[first + size :]
-        _shuffle(train, rng)
-        folds.append(
-            (np.array(train, dtype=np.intp), np.array(order[first : first + size], dtype=np.intp))
-        )
+        train = np.concatenate([order[:first], order[first + size :]])
+        rng.shuffle(train)
+        folds.append((train.astype(np.intp), order[first : first + size].astype(np.intp)))
     return folds
 
 
@@ -187,12 +208,131 @@ def _header_like(X: Any, y: Any) -> tuple[Any, Any]:
     return X, labels.reset_index(drop=True)
 
 
-def _fit_fold(
-    fold: tuple[np.ndarray, np.ndarray], estimator: Any, X: Any, y: pd.Series
-) -> np.ndarray:
-    train, test = fold
-    model = clone(estimator).fit(_row_subset(X, train), y.iloc[train])
+@dataclass(frozen=True)
+class WekaSplits:
+    """Data with value lists fixed on all rows, and Weka's folds of it.
+
+    Cross-validations of any subset of the columns share one of these (the folds depend
+    only on the labels, their order and the seed), so their fold fits can run in one pool.
+
+    Parameters
+    ----------
+    X : pandas.DataFrame or numpy.ndarray
+        The features, nominal columns categorical with all their values.
+    labels : pandas.Series
+        The class labels, categorical when they can be ordered.
+    folds : list of (train_rows, test_rows)
+        As :func:`weka_folds`.
+    """
+
+    X: Any
+    labels: pd.Series
+    folds: list[tuple[np.ndarray, np.ndarray]]
+
+
+def weka_splits(X: Any, y: Any, n_folds: int, random_state: RandomState) -> WekaSplits:
+    """Check the inputs of a cross-validation, fix value lists and draw Weka's folds.
+
+    Parameters
+    ----------
+    X, y, n_folds, random_state
+        As :func:`cross_validate_weka`.
+
+    Returns
+    -------
+    WekaSplits
+
+    Raises
+    ------
+    InputError
+        As :func:`cross_validate_weka`.
+    """
+    n_rows = len(X)
+    check_integer(n_folds, "n_folds")
+    if not 2 <= n_folds <= n_rows:
+        raise InputError(
+            f"n_folds: must be between 2 and the number of rows ({n_rows}), got {n_folds}"
+        )
+    if y is not None and np.ndim(y) != 1:
+        raise InputError(f"y: expected one label per row (1-D), got shape {np.shape(y)}")
+    if y is None or len(y) != n_rows:
+        got = "None" if y is None else f"{len(y)} labels"
+        raise InputError(f"y: got {got} but X has {n_rows} rows; they must match")
+    seed = weka_seed(random_state)
+    X, labels = _header_like(X, y)
+    if labels.isna().any():
+        bad = np.flatnonzero(labels.isna().to_numpy())[:5].tolist()
+        raise InputError(f"y: missing class label (NaN/None) at row(s) {bad}")
+    codes = (
+        labels.cat.codes.to_numpy()
+        if isinstance(labels.dtype, pd.CategoricalDtype)
+        else labels.to_numpy()
+    )
+    return WekaSplits(X, labels, weka_folds(codes, n_folds, seed))
+
+
+def fit_fold(task: tuple[list[str] | None, int], estimator: Any, splits: WekaSplits) -> np.ndarray:
+    """Fit a clone of ``estimator`` on one fold's training rows and predict its test rows.
+
+    Parameters
+    ----------
+    task : (columns, fold)
+        The columns of ``splits.X`` to use (None: all) and the fold's index.
+    estimator : scikit-learn classifier
+        Cloned, never fitted itself.
+    splits : WekaSplits
+        The data and folds.
+
+    Returns
+    -------
+    numpy.ndarray of object
+        Predicted labels of the fold's test rows.
+    """
+    columns, fold = task
+    X = splits.X if columns is None else splits.X[columns]
+    train, test = splits.folds[fold]
+    model = clone(estimator).fit(_row_subset(X, train), splits.labels.iloc[train])
     return np.asarray(model.predict(_row_subset(X, test)), dtype=object)
+
+
+def pooled_result(splits: WekaSplits, predicted: list[np.ndarray]) -> CVResult:
+    """The cross-validation's outcome from each fold's predictions (in fold order).
+
+    Parameters
+    ----------
+    splits : WekaSplits
+        The data and folds predicted.
+    predicted : list of numpy.ndarray
+        :func:`fit_fold`'s output for every fold.
+
+    Returns
+    -------
+    CVResult
+    """
+    labels, folds = splits.labels, splits.folds
+    n_rows = len(labels)
+    truth = labels.to_numpy(dtype=object)
+    fold_of = np.empty(n_rows, dtype=np.intp)
+    y_pred = np.empty(n_rows, dtype=object)
+    fold_rows = []
+    for fold, ((train, test), pred) in enumerate(zip(folds, predicted, strict=True)):
+        fold_of[test] = fold
+        y_pred[test] = pred
+        n_correct = int((pred == truth[test]).sum())
+        fold_rows.append((fold, len(train), len(test), n_correct, n_correct / len(test)))
+    correct = y_pred == truth
+    table = pd.DataFrame(fold_rows, columns=["fold", "n_train", "n_test", "n_correct", "accuracy"])
+    predictions = pd.DataFrame(
+        {
+            "row": np.arange(n_rows),
+            "fold": fold_of,
+            "y_true": truth,
+            "y_pred": y_pred,
+            "correct": correct,
+        }
+    )
+    n_correct = int(correct.sum())
+    return CVResult(n_correct / n_rows, n_correct, n_rows, table, predictions)
 
 
 def cross_validate_weka(
@@ -221,7 +361,8 @@ def cross_validate_weka(
     random_state : int, numpy.random.Generator, SeedSequence or None, default 1
         Weka's ``-s`` seed (an int); anything else draws one (:func:`weka_seed`).
     jobs, executor : optional
-        As :func:`papa_analysis.parallel.parallel_map`, over the folds.
+        Where the folds run (:func:`papa_analysis.parallel.parallel_map`): default 1, in
+        this process; None, all cores; or an executor such as a Dask client.
 
     Returns
     -------
@@ -250,56 +391,14 @@ def cross_validate_weka(
     >>> result.n_correct, result.n_total, result.folds["n_test"].tolist()
     (39, 40, [8, 8, 8, 8, 8])
     """
-    n_rows = len(X)
-    check_integer(n_folds, "n_folds")
-    if not 2 <= n_folds <= n_rows:
-        raise InputError(
-            f"n_folds: must be between 2 and the number of rows ({n_rows}), got {n_folds}"
-        )
-    if y is not None and np.ndim(y) != 1:
-        raise InputError(f"y: expected one label per row (1-D), got shape {np.shape(y)}")
-    if y is None or len(y) != n_rows:
-        got = "None" if y is None else f"{len(y)} labels"
-        raise InputError(f"y: got {got} but X has {n_rows} rows; they must match")
-    seed = weka_seed(random_state)
-    X, labels = _header_like(X, y)
-    if labels.isna().any():
-        bad = np.flatnonzero(labels.isna().to_numpy())[:5].tolist()
-        raise InputError(f"y: missing class label (NaN/None) at row(s) {bad}")
-    codes = (
-        labels.cat.codes.to_numpy()
-        if isinstance(labels.dtype, pd.CategoricalDtype)
-        else labels.to_numpy()
-    )
-    folds = weka_folds(codes, n_folds, seed)
+    splits = weka_splits(X, y, n_folds, random_state)
     predicted = parallel_map(
-        partial(_fit_fold, estimator=estimator, X=X, y=labels),
-        folds,
+        partial(fit_fold, estimator=estimator, splits=splits),
+        [(None, fold) for fold in range(len(splits.folds))],
         jobs=jobs,
         executor=executor,
     )
-    truth = labels.to_numpy(dtype=object)
-    fold_of = np.empty(n_rows, dtype=np.intp)
-    y_pred = np.empty(n_rows, dtype=object)
-    fold_rows = []
-    for fold, ((train, test), pred) in enumerate(zip(folds, predicted, strict=True)):
-        fold_of[test] = fold
-        y_pred[test] = pred
-        n_correct = int((pred == truth[test]).sum())
-        fold_rows.append((fold, len(train), len(test), n_correct, n_correct / len(test)))
-    correct = y_pred == truth
-    table = pd.DataFrame(fold_rows, columns=["fold", "n_train", "n_test", "n_correct", "accuracy"])
-    predictions = pd.DataFrame(
-        {
-            "row": np.arange(n_rows),
-            "fold": fold_of,
-            "y_true": truth,
-            "y_pred": y_pred,
-            "correct": correct,
-        }
-    )
-    n_correct = int(correct.sum())
-    return CVResult(n_correct / n_rows, n_correct, n_rows, table, predictions)
+    return pooled_result(splits, predicted)
 
 
 def weka_seed(random_state: RandomState) -> int:

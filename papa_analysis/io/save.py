@@ -46,15 +46,16 @@ def save_dataset(
     *,
     format: Literal["parquet", "csv"] = "parquet",
     overwrite: bool = False,
+    validate: bool = True,
 ) -> Path:
     """Write ``dataset`` as a dataset folder (``datapackage.json`` plus one file per table).
 
-    The tables are validated first; an invalid dataset is not written. Output goes to a
-    hidden folder beside ``path`` (``.<name>.papa-new-*``); when it is complete, an existing
-    dataset at ``path`` is renamed aside (``.<name>.papa-old-*``), the new one renamed in, and
-    the old one deleted. A crash at any step leaves the old or the new dataset whole, and the
-    next save of ``path`` removes the hidden leftovers (restoring the old dataset if the crash
-    came between the two renames). Frames are partitioned by session
+    The tables are validated first (unless ``validate=False``); an invalid dataset is not
+    written. Output goes to a hidden folder beside ``path`` (``.<name>.papa-new-*``); when it
+    is complete, an existing dataset at ``path`` is renamed aside (``.<name>.papa-old-*``),
+    the new one renamed in, and the old one deleted. A crash at any step leaves the old or
+    the new dataset whole, and the next save of ``path`` removes the hidden leftovers
+    (restoring the old dataset if the crash came between the two renames). Frames are partitioned by session
     (``frames/session_id=<id>.parquet``) and stored sorted by block, trial, point and time.
     ``datapackage.json`` records each file's row count, size and SHA-256, which validation
     checks.
@@ -71,6 +72,10 @@ def save_dataset(
         Replace an existing dataset at ``path``. A folder that holds anything else (no
         ``datapackage.json`` of a papa-analysis dataset, or files it does not list) is never
         replaced.
+    validate : bool, default True
+        Check the tables against the schema before writing. ``False`` is for tables the
+        toolkit has just built itself (the simulator, whose output the test suite
+        validates), where a second check only costs time (seconds on a large study).
 
     Returns
     -------
@@ -104,9 +109,12 @@ def save_dataset(
             "letters, digits, '.', '_' or '-', starting with a letter or digit"
         )
     target = check_target(path, overwrite=overwrite)
-    typed, problems = typed_tables(dataset)
-    if any(p.severity == "error" for p in problems):
-        raise DatasetError(f"{dataset.meta.name} (in memory)", problems)
+    if validate:
+        typed, problems = typed_tables(dataset)
+        if any(p.severity == "error" for p in problems):
+            raise DatasetError(f"{dataset.meta.name} (in memory)", problems)
+    else:
+        typed = dataset.tables()
     target.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}{NEW_TAG}", dir=target.parent))
     try:
