@@ -56,7 +56,8 @@ def save_dataset(
     the new one renamed in, and the old one deleted. A crash at any step leaves the old or
     the new dataset whole, and the next save of ``path`` removes the hidden leftovers
     (restoring the old dataset if the crash came between the two renames). Frames are
-    partitioned by session (``frames/session_id=<id>.parquet``) and stored sorted by block, trial, point and time.
+    partitioned by session (``frames/session_id=<id>.parquet``) and stored sorted by block,
+    trial, point and time.
     ``datapackage.json`` records each file's row count, size and SHA-256, which validation
     checks.
 
