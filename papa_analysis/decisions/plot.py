@@ -128,7 +128,7 @@ def tree_figure(tree: C45Classifier, *, fontsize: float = 9, min_width: float = 
     size = (max(min_width, _width_in(nodes, fontsize) + 0.1), (len(nodes) + 0.2) * row)
     fig = plt.figure(figsize=size)
     ax = fig.add_axes((0, 0, 1, 1))
-    return fig, plot_tree(tree, ax=ax, fontsize=fontsize)
+    return plot_tree(tree, ax=ax, fontsize=fontsize)
 
 
 def _width_in(nodes: pd.DataFrame, fontsize: float) -> float:

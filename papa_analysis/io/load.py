@@ -322,7 +322,9 @@ def _scan_frames(
         if part is None:
             continue
         rows += len(part)
-        if tables is not None and not any(p.severity == "error" for p in found):
+        if any(p.severity == "error" for p in found):
+            continue  # values not of their types: spans and rates would be meaningless
+        if tables is not None:
             origin = Origin.single(rel)
             problems += check_keys({**tables, "frames": part}, table_schema("frames"), origin)
             problems += check_frames(part, descriptor.meta.geometry, origin)
