@@ -49,7 +49,7 @@ notebooks: $(STAMP) ## open Jupyter Lab on the notebooks
 lock: ## re-resolve requirements.lock from pyproject.toml (needs network to the package index)
 	rm -rf .lock-venv && $(PYTHON) -m venv .lock-venv
 	.lock-venv/bin/python -m pip install --quiet --upgrade pip pip-tools
-	.lock-venv/bin/pip-compile --quiet --generate-hashes --allow-unsafe --extra dev \
+	.lock-venv/bin/pip-compile --quiet --generate-hashes --allow-unsafe --extra dev --extra dask \
 		--strip-extras --output-file requirements.lock pyproject.toml
 	rm -rf .lock-venv
 

@@ -4,20 +4,24 @@
 object with the ``concurrent.futures.Executor`` interface — a ``dask.distributed.Client``
 qualifies — and always returns results in input order, so the outcome never depends on the
 number of workers. ``spawn_seeds`` derives independent random streams from one seed, one per
-task, for the same reason.
+task, for the same reason. ``open_executor`` turns a command line's ``--scheduler`` value into
+such a client: the address of a running ``dask scheduler``, or ``local:N`` for a
+``distributed.LocalCluster`` of ``N`` worker processes started (and stopped) here.
 """
 
 from __future__ import annotations
 
 import os
-from collections.abc import Callable, Iterable, Sequence
+import re
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
+from contextlib import contextmanager
 from typing import Any, TypeVar
 
 import numpy as np
 from tqdm.auto import tqdm
 
-from papa_analysis.errors import InputError
+from papa_analysis.errors import InputError, PapaError
 
 T = TypeVar("T")
 R = TypeVar("R")
@@ -107,11 +111,83 @@ def parallel_map(
         bar.close()
 
 
+@contextmanager
+def open_executor(scheduler: str | None, *, timeout: float = 10.0) -> Iterator[Any | None]:
+    """A ``dask.distributed.Client`` for a ``--scheduler`` value, closed on exit.
+
+    Parameters
+    ----------
+    scheduler : str or None
+        ``None``: no client (the functions then use their local process pool).
+        ``"local:N"``: start a ``distributed.LocalCluster`` of ``N`` single-threaded worker
+        processes on this machine, and stop it on exit. Anything else is the address of a
+        running ``dask scheduler`` (``tcp://host:8786`` or ``host:8786``), whose workers must
+        have papa-analysis installed.
+    timeout : float
+        Seconds to wait for a scheduler at an address.
+
+    Yields
+    ------
+    dask.distributed.Client or None
+        Pass it as ``executor=`` to any parallel function.
+
+    Raises
+    ------
+    InputError
+        If ``local:N`` has no positive integer ``N``, or the dask extra is not installed.
+    PapaError
+        If no scheduler answers at the address.
+
+    Examples
+    --------
+    >>> with open_executor(None) as executor:
+    ...     parallel_map(abs, [-1, 2], jobs=1, executor=executor)
+    [1, 2]
+    """
+    if scheduler is None:
+        yield None
+        return
+    local = re.fullmatch(r"local:(\d+)", scheduler.strip())
+    if scheduler.strip().startswith("local") and (local is None or int(local.group(1)) < 1):
+        raise InputError(
+            f"--scheduler {scheduler!r}: expected local:N with N >= 1 worker processes, or a "
+            "scheduler address such as tcp://10.0.0.5:8786"
+        )
+    try:
+        from distributed import Client, LocalCluster
+    except ImportError:
+        raise InputError(
+            f"--scheduler {scheduler!r} needs dask.distributed: pip install 'papa-analysis[dask]'"
+        ) from None
+    if local is not None:
+        # one thread per process: the numba kernels and numpy loops hold the GIL
+        with (
+            LocalCluster(
+                n_workers=int(local.group(1)),
+                threads_per_worker=1,
+                processes=True,
+                dashboard_address=None,
+            ) as cluster,
+            Client(cluster) as client,
+        ):
+            yield client
+        return
+    try:
+        client = Client(scheduler, timeout=timeout)
+    except OSError as exc:
+        raise PapaError(f"--scheduler {scheduler!r}: no dask scheduler answered ({exc})") from None
+    with client:
+        yield client
+
+
 def _collect(executor: Any, func: Callable[[T], R], work: Sequence[T], bar: tqdm) -> list[R]:
     if hasattr(executor, "gather"):  # a dask.distributed.Client: its futures are not stdlib ones
-        results = executor.gather(executor.map(func, work, pure=False))
-        bar.update(len(work))
-        return list(results)
+        from distributed import as_completed as dask_completed
+
+        futures = executor.map(func, work, pure=False)
+        for _ in dask_completed(futures):
+            bar.update()
+        return list(executor.gather(futures))
     futures = {executor.submit(func, item): i for i, item in enumerate(work)}
     results: list[Any] = [None] * len(work)
     for future in as_completed(futures):

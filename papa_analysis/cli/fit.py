@@ -8,11 +8,12 @@ import sys
 import warnings
 from pathlib import Path
 
-from papa_analysis.cli._common import add_command
+from papa_analysis.cli._common import add_command, add_engine_options
 from papa_analysis.errors import InputError
 from papa_analysis.fit import FitWarning, fit_pass, fit_pickup
 from papa_analysis.io import load_dataset
 from papa_analysis.model import DecisionParams
+from papa_analysis.parallel import open_executor
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -71,7 +72,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     parser.add_argument("--cv-folds", type=int, default=5, help="held-out-block CV folds (0: none)")
     parser.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
-    parser.add_argument("--jobs", type=int, default=1, help="worker processes for the bootstrap")
+    add_engine_options(parser, jobs_default=1)
     parser.add_argument(
         "--predictions",
         type=Path,
@@ -115,8 +116,9 @@ def run(args: argparse.Namespace) -> int:
         jobs=args.jobs,
         progress=not args.no_progress,
     )
-    with warnings.catch_warnings():
+    with warnings.catch_warnings(), open_executor(args.scheduler) as executor:
         warnings.simplefilter("ignore", FitWarning)
+        options["executor"] = executor
         if args.decision == "pickup":
             gamma = 1.0 if args.height_exponent is None else args.height_exponent
             params = DecisionParams(pickup_height_exponent=gamma)

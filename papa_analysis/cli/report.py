@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from papa_analysis.cli._common import add_command
+from papa_analysis.cli._common import add_command, add_engine_options
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -20,9 +20,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("data", help="dataset folder (holding datapackage.json)")
     parser.add_argument("--out", help="output folder (default: reports/<dataset name>/)")
     parser.add_argument("--seed", type=int, default=2019, help="seed of every random step")
-    parser.add_argument(
-        "--jobs", type=int, default=None, help="worker processes (default: all cores)"
-    )
+    add_engine_options(parser)
     parser.add_argument(
         "--simulate-default",
         action="store_true",
@@ -34,12 +32,15 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Build the report and print where it is."""
+    from papa_analysis.parallel import open_executor
     from papa_analysis.report.study import ensure_default_study, report_dataset
 
-    if args.simulate_default:
-        made = ensure_default_study(args.data, seed=args.seed, jobs=args.jobs)
-        print(f"{'simulated' if made else 'reusing cached'} default study in {args.data}")
-    result = report_dataset(args.data, args.out, seed=args.seed, jobs=args.jobs)
+    with open_executor(args.scheduler) as executor:
+        engine = {"jobs": args.jobs, "executor": executor}
+        if args.simulate_default:
+            made = ensure_default_study(args.data, seed=args.seed, **engine)
+            print(f"{'simulated' if made else 'reusing cached'} default study in {args.data}")
+        result = report_dataset(args.data, args.out, seed=args.seed, **engine)
     index = Path(result.out) / "index.html"
     print(f"report written to {index}")
     timing = ", ".join(f"{r.stage} {r.seconds:.1f} s" for r in result.timings.itertuples())

@@ -7,9 +7,10 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-from papa_analysis.cli._common import add_command
+from papa_analysis.cli._common import add_command, add_engine_options
 from papa_analysis.errors import InputError
 from papa_analysis.io import save_dataset
+from papa_analysis.parallel import open_executor
 from papa_analysis.simulate import StudyConfig, simulate_study
 
 
@@ -52,9 +53,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--practice", action="store_true", help="prepend the paper's two practice blocks"
     )
-    parser.add_argument(
-        "--jobs", type=int, default=None, help="worker processes (default: all cores)"
-    )
+    add_engine_options(parser)
     parser.add_argument(
         "--format", choices=("parquet", "csv"), default="parquet", help="table file format"
     )
@@ -73,16 +72,18 @@ def run(args: argparse.Namespace) -> int:
     )
     config = replace(base, protocol=protocol)
     start = time.perf_counter()
-    dataset = simulate_study(
-        n_hhi=args.hhi,
-        n_deception=args.hai_deception,
-        n_informed=args.hai_informed,
-        seed=args.seed,
-        config=config,
-        jobs=args.jobs,
-        progress=True,
-        name=args.name,
-    )
+    with open_executor(args.scheduler) as executor:
+        dataset = simulate_study(
+            n_hhi=args.hhi,
+            n_deception=args.hai_deception,
+            n_informed=args.hai_informed,
+            seed=args.seed,
+            config=config,
+            jobs=args.jobs,
+            executor=executor,
+            progress=True,
+            name=args.name,
+        )
     elapsed = time.perf_counter() - start
     path = save_dataset(dataset, args.out, format=args.format, overwrite=args.overwrite)
     print(

@@ -2,9 +2,9 @@
 
 The gap statistic runs k-means on the observed points and on every reference set, each with
 several starts. For the study's sizes (tens of points, k <= 3) a Python-level fit per set is
-dominated by call overhead, so :func:`batch_kmeans` runs every start of every set as one
-array computation: k-means++ seeding, Lloyd iterations, then single-point transfers
-(Hartigan's rule) until no transfer lowers the SSE.
+dominated by call overhead, so :func:`batch_kmeans` seeds every start of every set in one
+array computation (k-means++), then runs each start's Lloyd iterations and single-point
+transfers (Hartigan's rule, until no transfer lowers the SSE) as compiled loops.
 
 Difference from R's ``kmeans`` (Hartigan–Wong, the algorithm ``cluster::clusGap`` calls):
 the result of each start is, like Hartigan–Wong's, a partition that no single-point transfer
@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
+from numba import njit
 
 from papa_analysis.errors import InputError
 
@@ -86,8 +87,8 @@ def batch_kmeans(
     # every start of every set is one row of the batch: set s, start r -> row s * n_init + r
     points = np.repeat(sets, n_init, axis=0)
     centres = _kmeanspp(points, k, rng)
-    labels = _lloyd(points, centres, k)
-    labels = _single_transfers(points, labels, k)
+    labels = np.empty(points.shape[:2], dtype=np.intp)
+    _refine(np.ascontiguousarray(points), centres, labels, MAX_ITER)
     centres = _cluster_means(points, labels, k, fallback=centres)
     # SSE of the final assignment about its cluster means (what W_k is made of)
     sse = np.take_along_axis(_sq_dist(points, centres), labels[:, :, None], axis=2)
@@ -231,62 +232,103 @@ def _cluster_means(
     return np.where(counts[:, :, None] > 0, means, fallback)
 
 
-def _lloyd(points: np.ndarray, centres: np.ndarray, k: int) -> np.ndarray:
-    """Lloyd iterations from ``centres``; only rows whose assignment still changes are redone."""
-    labels = _sq_dist(points, centres).argmin(axis=2)
-    active = np.arange(points.shape[0])
-    for _ in range(MAX_ITER):
-        pts = points[active]
-        cen = _cluster_means(pts, labels[active], k, fallback=centres[active])
-        new = _sq_dist(pts, cen).argmin(axis=2)
-        changed = (new != labels[active]).any(axis=1)
-        centres[active] = cen
-        labels[active] = new
-        active = active[changed]
-        if active.size == 0:
+@njit(cache=True)
+def _assign(x: np.ndarray, centres: np.ndarray, labels: np.ndarray) -> bool:
+    """Nearest centre of every point (first on ties, as ``argmin``); True if any changed."""
+    n, p = x.shape
+    changed = False
+    for i in range(n):
+        best, best_d = 0, np.inf
+        for b in range(centres.shape[0]):
+            d = 0.0
+            for j in range(p):
+                d += (x[i, j] - centres[b, j]) ** 2
+            if d < best_d:
+                best, best_d = b, d
+        if labels[i] != best:
+            labels[i] = best
+            changed = True
+    return changed
+
+
+@njit(cache=True)
+def _means(x: np.ndarray, labels: np.ndarray, out: np.ndarray, empty: float) -> np.ndarray:
+    """Cluster means into ``out`` (k, p); a cluster without points keeps ``out`` when
+    ``empty`` is NaN, else gets ``empty`` in every coordinate. Returns the counts."""
+    k, p = out.shape
+    counts = np.zeros(k)
+    sums = np.zeros((k, p))
+    for i in range(x.shape[0]):
+        counts[labels[i]] += 1.0
+        for j in range(p):
+            sums[labels[i], j] += x[i, j]
+    for b in range(k):
+        for j in range(p):
+            if counts[b] > 0:
+                out[b, j] = sums[b, j] / counts[b]
+            elif not np.isnan(empty):
+                out[b, j] = empty
+    return counts
+
+
+@njit(cache=True)
+def _lloyd(x: np.ndarray, centres: np.ndarray, labels: np.ndarray, max_iter: int) -> None:
+    """Lloyd iterations from ``centres`` (updated in place) until no assignment changes."""
+    labels[:] = -1
+    _assign(x, centres, labels)
+    for _ in range(max_iter):
+        # an emptied cluster keeps its previous centre; that start then simply loses on SSE
+        _means(x, labels, centres, np.nan)
+        if not _assign(x, centres, labels):
             break
-    return labels
 
 
-def _single_transfers(points: np.ndarray, labels: np.ndarray, k: int) -> np.ndarray:
+@njit(cache=True)
+def _single_transfers(x: np.ndarray, labels: np.ndarray, k: int) -> None:
     """Move single points between clusters while a move lowers the SSE (Hartigan's rule).
 
     Moving point x from cluster a (n_a points) to b changes the SSE by
-    ``n_b / (n_b + 1) |x - c_b|^2 - n_a / (n_a - 1) |x - c_a|^2``. Each round applies, in every
-    batch row still improving, its single most improving move; a cluster is never emptied.
-    The result is stable under single transfers, as a Hartigan–Wong optimum is (and hence
-    under Lloyd steps too), which a Lloyd fixed point need not be.
+    ``n_b / (n_b + 1) |x - c_b|^2 - n_a / (n_a - 1) |x - c_a|^2``. Each round applies the
+    single most improving move; a cluster is never emptied. The result is stable under
+    single transfers, as a Hartigan–Wong optimum is (and hence under Lloyd steps too),
+    which a Lloyd fixed point need not be.
     """
-    m, n, _ = points.shape
-    labels = labels.copy()
-    active = np.arange(m)
-    tol = np.zeros(m)
-    first = True
-    for _ in range(50 * n):  # every move lowers the SSE strictly: the bound is never reached
-        pts, lab = points[active], labels[active]
-        onehot = (lab[:, :, None] == np.arange(k)).astype(float)
-        counts = onehot.sum(axis=1)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            cen = onehot.transpose(0, 2, 1) @ pts / counts[:, :, None]
-        d2 = _sq_dist(pts, np.nan_to_num(cen))
-        own_d2 = np.take_along_axis(d2, lab[:, :, None], axis=2)[:, :, 0]
-        if first:  # gains below rounding noise would never end
-            tol = 1e-12 * own_d2.sum(axis=1)
-            first = False
-        n_own = np.take_along_axis(counts, lab, axis=1)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            removal = np.where(n_own > 1, n_own / (n_own - 1) * own_d2, -np.inf)
-        delta = (counts / (counts + 1))[:, None, :] * d2 - removal[:, :, None]
-        np.put_along_axis(delta, lab[:, :, None], np.inf, axis=2)
-        flat = delta.reshape(len(active), -1)
-        best = flat.argmin(axis=1)
-        move = flat[np.arange(len(active)), best] < -tol[active]
-        if not move.any():
+    n, p = x.shape
+    centres = np.zeros((k, p))
+    d2 = np.empty(k)
+    tol = 0.0
+    for step in range(50 * n):  # every move lowers the SSE strictly: the bound is never reached
+        counts = _means(x, labels, centres, 0.0)
+        best_gain, best_i, best_b = np.inf, 0, 0
+        own_total = 0.0
+        for i in range(n):
+            for b in range(k):
+                d = 0.0
+                for j in range(p):
+                    d += (x[i, j] - centres[b, j]) ** 2
+                d2[b] = d
+            a = labels[i]
+            own_total += d2[a]
+            n_own = counts[a]
+            removal = n_own / (n_own - 1) * d2[a] if n_own > 1 else -np.inf
+            for b in range(k):
+                if b != a:
+                    gain = counts[b] / (counts[b] + 1) * d2[b] - removal
+                    if gain < best_gain:
+                        best_gain, best_i, best_b = gain, i, b
+        if step == 0:  # gains below rounding noise would never end
+            tol = 1e-12 * own_total
+        if not best_gain < -tol:
             break
-        i, b = np.divmod(best[move], k)
-        labels[active[move], i] = b
-        active = active[move]
-    return labels
+        labels[best_i] = best_b
+
+
+@njit(cache=True)
+def _refine(points: np.ndarray, centres: np.ndarray, labels: np.ndarray, max_iter: int) -> None:
+    """Lloyd, then single transfers, for every row of the batch (``centres`` updated)."""
+    for m in range(points.shape[0]):
+        _lloyd(points[m], centres[m], labels[m], max_iter)
+        _single_transfers(points[m], labels[m], centres.shape[1])
 
 
 def _kmeanspp(points: np.ndarray, k: int, rng: np.random.Generator) -> np.ndarray:

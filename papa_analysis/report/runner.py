@@ -35,6 +35,8 @@ class Context:
 
     seed: int = 0
     jobs: int | None = None
+    #: A ``dask.distributed.Client`` for the parallel steps instead of the local pool.
+    executor: Any = None
     options: dict[str, Any] = field(default_factory=dict)
     shared: dict[str, Any] = field(default_factory=dict)
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import hashlib
 import json
 from pathlib import Path
+from typing import Any
 
 from papa_analysis import __version__
 from papa_analysis.io import load_dataset, save_dataset
@@ -28,6 +29,7 @@ def report_dataset(
     *,
     seed: int = 0,
     jobs: int | None = None,
+    executor: Any = None,
     progress: bool = True,
 ) -> ReportResult:
     """Load the dataset folder ``data`` and write its report.
@@ -42,6 +44,9 @@ def report_dataset(
         Seed of every random step (gap-statistic reference sets, bootstrap, ...).
     jobs : int, optional
         Worker processes for the parallel steps; default all cores.
+    executor : dask.distributed.Client, optional
+        Run the pairwise EMDs, gap statistics and fits there instead of the local pool
+        (:func:`papa_analysis.parallel.open_executor`); results are the same.
     progress : bool
         Progress bar per stage.
 
@@ -51,11 +56,13 @@ def report_dataset(
     """
     dataset = load_dataset(data)
     target = Path(out) if out is not None else Path("reports") / dataset.meta.name
-    ctx = Context(seed=seed, jobs=jobs, options={"data": str(data)})
+    ctx = Context(seed=seed, jobs=jobs, executor=executor, options={"data": str(data)})
     return build_report(dataset, target, STAGES, context=ctx, dataset_path=data, progress=progress)
 
 
-def ensure_default_study(path: str | Path, *, seed: int, jobs: int | None = None) -> bool:
+def ensure_default_study(
+    path: str | Path, *, seed: int, jobs: int | None = None, executor: Any = None
+) -> bool:
     """Simulate the default study into ``path`` unless the same one is already there.
 
     A stamp file beside the folder (``<path>.stamp.json``) records the seed and a hash of the
@@ -73,7 +80,9 @@ def ensure_default_study(path: str | Path, *, seed: int, jobs: int | None = None
                 return False
         except json.JSONDecodeError:
             pass  # a damaged stamp only means simulating again
-    dataset = simulate_study(seed=seed, jobs=jobs, progress=True, name="default-study")
+    dataset = simulate_study(
+        seed=seed, jobs=jobs, executor=executor, progress=True, name="default-study"
+    )
     save_dataset(dataset, target, overwrite=True)
     stamp.write_text(json.dumps(wanted, indent=2) + "\n")
     return True

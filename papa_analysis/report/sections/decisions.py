@@ -137,8 +137,20 @@ def build_model(dataset: Dataset, ctx: Context, section: Section) -> None:
         )
     )
     fits = [
-        fit_pickup(dataset, conditions=["HHI"], random_state=ctx.seed, jobs=ctx.jobs),
-        fit_pass(dataset, conditions=["HHI"], random_state=ctx.seed, jobs=ctx.jobs),
+        fit_pickup(
+            dataset,
+            conditions=["HHI"],
+            random_state=ctx.seed,
+            jobs=ctx.jobs,
+            executor=ctx.executor,
+        ),
+        fit_pass(
+            dataset,
+            conditions=["HHI"],
+            random_state=ctx.seed,
+            jobs=ctx.jobs,
+            executor=ctx.executor,
+        ),
     ]
     section.add(
         Text(

@@ -22,6 +22,11 @@ from papa_analysis.stats import division_of_labour, emd_comparisons, pass_percen
 from papa_analysis.stats.measures import GroupComparison
 
 CONDITIONS = ("HHI", "HAI-deception", "HAI-informed")
+#: Per EMD level: the HAI groups, and the HHI group each is compared with (Tukey).
+EMD_GROUPS: dict[str, tuple[tuple[str, str], str]] = {
+    "pair": (("HAI-deception", "HAI-informed"), "HHI"),
+    "individual": (("agent in HAI", "human in HAI"), "human in HHI"),
+}
 
 
 def _require_hai(dataset: Dataset) -> None:
@@ -53,6 +58,29 @@ def _tukey_p(result: GroupComparison, a: str, b: str) -> tuple[float, float]:
     r = row.iloc[0]
     diff = r["mean_b"] - r["mean_a"] if r["group_a"] == a else r["mean_a"] - r["mean_b"]
     return float(r["p_tukey"]), float(diff)
+
+
+def informed_pass_more(result: GroupComparison) -> bool:
+    """The paper's pass finding: HAI-informed actors pass more than HHI ones (Tukey, alpha).
+
+    ``result`` is :func:`~papa_analysis.stats.pass_percentages`'s comparison.
+    """
+    p_inf, diff_inf = _tukey_p(result, "HHI", "HAI-informed")
+    return bool(diff_inf > 0 and p_inf < ALPHA)
+
+
+def hhi_more_variable(result: GroupComparison, level: str) -> tuple[bool, list[str]]:
+    """The paper's EMD finding at ``level`` ("pair" or "individual"): the ANOVA and both
+    Tukey contrasts of HHI with the HAI groups significant, HHI the larger.
+
+    Returns the verdict and the contrasts as text (``"HHI vs HAI-deception: p = .01"``).
+    """
+    others, base = EMD_GROUPS[level]
+    contrasts = [_tukey_p(result, base, o) for o in others]
+    p = float(result.anova["p"].iloc[0]) if result.anova is not None else np.nan
+    found = p < ALPHA and all(d < 0 and q < ALPHA for q, d in contrasts)
+    text = [f"{base} vs {o}: {fmt_p(q)}" for o, (q, _) in zip(others, contrasts, strict=True)]
+    return bool(found), text
 
 
 def build_division(dataset: Dataset, ctx: Context, section: Section) -> None:
@@ -130,7 +158,7 @@ def build_passes(dataset: Dataset, ctx: Context, section: Section) -> None:
             "Section 4.2.1, Figure 7",
             "F(2, 57) = 3.157, p = .05; Tukey informed vs HHI p < .05",
             f"F = {f:.2f}, {fmt_p(p)}; informed − HHI {diff_inf:+.1f} points, Tukey {fmt_p(p_inf)}",
-            verdict(diff_inf > 0 and p_inf < ALPHA),
+            verdict(informed_pass_more(result)),
             "same when informed > HHI at alpha = .05; HAI groups hold humans and agents",
         )
     )
@@ -190,13 +218,12 @@ def build_trajectories(dataset: Dataset, ctx: Context, section: Section) -> None
     )
     pair_sig = dataset_signatures(dataset, level="pair")
     actor_sig = dataset_signatures(dataset, level="actor")
-    pairs = pairwise_emd(pair_sig, within=("condition", "block"), jobs=ctx.jobs, progress=False)
+    engine = {"jobs": ctx.jobs, "executor": ctx.executor, "progress": False}
+    pairs = pairwise_emd(pair_sig, within=("condition", "block"), **engine)
     # Actors are compared only with actors standing on the same side in the same block: in
     # HHI half the humans of a block stand on each side, while every HAI human starts on
     # side A, so comparing across sides would make HHI look variable by design alone.
-    actors = pairwise_emd(
-        actor_sig, within=("agent_group", "block", "side"), jobs=ctx.jobs, progress=False
-    )
+    actors = pairwise_emd(actor_sig, within=("agent_group", "block", "side"), **engine)
     per_pair = mean_emd_per_unit(pairs).assign(level="pair")
     per_actor = mean_emd_per_unit(actors.drop(columns="side")).assign(level="individual")
     section.add(
@@ -230,30 +257,15 @@ def _emd_verdicts(section: Section, level: str, result: GroupComparison) -> None
         return
     f, p = float(result.anova["F"].iloc[0]), float(result.anova["p"].iloc[0])
     df = f"F({int(result.anova['df_between'].iloc[0])}, {int(result.anova['df_within'].iloc[0])})"
-    if level == "pair":
-        others, base, printed = (
-            ("HAI-deception", "HAI-informed"),
-            "HHI",
-            "F(2, 27) = 11.512, p < .001",
-        )
-    else:
-        others, base, printed = (
-            ("agent in HAI", "human in HAI"),
-            "human in HHI",
-            "F(2, 57) = 15.908, p < .001",
-        )
-    contrasts = [_tukey_p(result, base, o) for o in others]
-    more_variable = all(d < 0 and q < ALPHA for q, d in contrasts)
+    printed = {"pair": "F(2, 27) = 11.512, p < .001", "individual": "F(2, 57) = 15.908, p < .001"}
+    found, contrasts = hhi_more_variable(result, level)
     section.comparisons.append(
         Comparison(
             f"EMD, {level} level: HHI more variable than each HAI group",
             "Section 4.2.2",
-            printed,
-            f"{df} = {f:.2f}, {fmt_p(p)}; Tukey "
-            + ", ".join(
-                f"{base} vs {o}: {fmt_p(q)}" for o, (q, _) in zip(others, contrasts, strict=True)
-            ),
-            verdict(p < ALPHA and more_variable),
+            printed[level],
+            f"{df} = {f:.2f}, {fmt_p(p)}; Tukey " + ", ".join(contrasts),
+            verdict(found),
             "same when the ANOVA and both HHI contrasts are significant with HHI the larger",
         )
     )

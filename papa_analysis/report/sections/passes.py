@@ -27,7 +27,12 @@ def build(dataset: Dataset, ctx: Context, section: Section) -> None:
     if not trials["passed"].fillna(False).any():
         raise NotIdentifiableError("no HHI trial has a pass")
     clusters = pass_location_clusters(
-        trials, blocks=dataset.blocks, random_state=ctx.seed, jobs=ctx.jobs, progress=False
+        trials,
+        blocks=dataset.blocks,
+        random_state=ctx.seed,
+        jobs=ctx.jobs,
+        executor=ctx.executor,
+        progress=False,
     )
     fig4 = figure4_data(clusters.gaps)
     fig, axes = new_axes(3, width=4.6)

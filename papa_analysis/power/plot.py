@@ -1,0 +1,77 @@
+"""The power curve: power against sample size, with Monte-Carlo error bars."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import pandas as pd
+
+from papa_analysis.errors import InputError
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
+
+def plot_power_curve(
+    summary: pd.DataFrame,
+    ax: Axes | None = None,
+    *,
+    title: str | None = None,
+    target: float | None = 0.8,
+    xlabel: str = "pairs per condition",
+) -> Axes:
+    """Draw power against ``n`` with ±2 Monte-Carlo standard errors.
+
+    Parameters
+    ----------
+    summary : pandas.DataFrame
+        :attr:`~papa_analysis.power.engine.PowerResult.summary` (columns ``n``, ``power``,
+        ``mc_se``, ``replicates``).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on; default a new figure.
+    title : str, optional
+        Axes title.
+    target : float or None, default 0.8
+        Draw this power as a dashed line (None: none).
+    xlabel : str
+        Label of the size axis.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+
+    Raises
+    ------
+    InputError
+        If a column is missing.
+
+    Examples
+    --------
+    >>> s = pd.DataFrame({"n": [4, 10], "power": [0.3, 0.9], "mc_se": [0.1, 0.07],
+    ...                   "replicates": [20, 20]})
+    >>> ax = plot_power_curve(s, title="example")
+    >>> ax.get_ylabel()
+    'power'
+    """
+    missing = [c for c in ("n", "power", "mc_se", "replicates") if c not in summary.columns]
+    if missing:
+        raise InputError(f"plot_power_curve: summary lacks columns {missing}")
+    if ax is None:
+        import matplotlib.pyplot as plt
+
+        _, ax = plt.subplots(figsize=(5.5, 3.8), layout="constrained")
+    rows = summary.sort_values("n")
+    ax.errorbar(rows["n"], rows["power"], yerr=2 * rows["mc_se"], marker="o", color="k", capsize=3)
+    if target is not None:
+        ax.axhline(target, color="0.5", linestyle="--", linewidth=1)
+    counts = sorted(set(rows["replicates"]))
+    ax.set(
+        xlabel=xlabel,
+        ylabel="power",
+        ylim=(-0.02, 1.02),
+        title=title,
+    )
+    ax.set_xticks(rows["n"])
+    note = "error bars: ±2 Monte-Carlo SE; replicates per size: " + ", ".join(map(str, counts))
+    ax.annotate(note, (0.01, 0.01), xycoords="axes fraction", fontsize=7, color="0.4")
+    return ax
