@@ -11,11 +11,13 @@ from __future__ import annotations
 
 import hashlib
 import json
+import multiprocessing
 import platform
 import time
 import warnings
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -25,6 +27,7 @@ from tqdm.auto import tqdm
 from papa_analysis import __version__
 from papa_analysis.errors import PapaError
 from papa_analysis.io.dataset import Dataset
+from papa_analysis.parallel import default_jobs
 from papa_analysis.report.document import Comparison, Missing, Section, Table, Text
 from papa_analysis.report.render import write_outputs
 
@@ -88,7 +91,8 @@ def build_report(
     stages : sequence of Stage
         Sections in order.
     context : Context, optional
-        Seed, jobs and options shared by the stages.
+        Seed, jobs and options shared by the stages. With ``jobs`` > 1 (default: all
+        cores) the stages run side by side in that many processes; the report is the same.
     dataset_path : str or Path, optional
         Folder the dataset was loaded from, hashed into the provenance.
     progress : bool
@@ -103,23 +107,16 @@ def build_report(
     sections: list[Section] = []
     caught: list[dict[str, str]] = []
     timings: list[dict[str, Any]] = []
-    bar = tqdm(stages, desc="report", disable=not progress, leave=False)
-    for stage in bar:
+    bar = tqdm(total=len(stages), desc="report", disable=not progress, leave=False)
+    for stage, (section, recorded, seconds) in zip(
+        stages, _run_stages(dataset, stages, ctx), strict=True
+    ):
         bar.set_postfix_str(stage.key)
-        section = Section(stage.key, stage.title, stage.paper_ref)
-        start = time.perf_counter()
-        with warnings.catch_warnings(record=True) as recorded:
-            warnings.simplefilter("always")
-            try:
-                stage.build(dataset, ctx, section)
-            except PapaError as exc:
-                section.add(Missing(stage.title, str(exc)))
-        timings.append({"stage": stage.key, "seconds": time.perf_counter() - start})
-        caught += [
-            {"stage": stage.key, "category": w.category.__name__, "message": str(w.message)}
-            for w in recorded
-        ]
+        bar.update()
+        timings.append({"stage": stage.key, "seconds": seconds})
+        caught += recorded
         sections.append(section)
+    bar.close()
     warnings_df = pd.DataFrame(caught, columns=["stage", "category", "message"]).drop_duplicates()
     timings_df = pd.DataFrame(timings)
     sections.insert(0, _comparison_section(sections, dataset))
@@ -138,6 +135,65 @@ def build_report(
     }
     (out / "provenance.json").write_text(json.dumps(provenance, indent=2, default=str) + "\n")
     return ReportResult(out, tuple(sections), warnings_df, timings_df)
+
+
+def _run_stage(
+    stage: Stage, dataset: Dataset, ctx: Context
+) -> tuple[Section, list[dict[str, str]], float]:
+    """Build one section; its warnings, and its time in seconds."""
+    section = Section(stage.key, stage.title, stage.paper_ref)
+    start = time.perf_counter()
+    with warnings.catch_warnings(record=True) as recorded:
+        warnings.simplefilter("always")
+        try:
+            stage.build(dataset, ctx, section)
+        except PapaError as exc:
+            section.add(Missing(stage.title, str(exc)))
+    caught = [
+        {"stage": stage.key, "category": w.category.__name__, "message": str(w.message)}
+        for w in recorded
+    ]
+    return section, caught, time.perf_counter() - start
+
+
+#: What forked stage workers read (inherited, so the dataset is never pickled).
+_FORKED: tuple[Dataset, Sequence[Stage], Context] | None = None
+
+
+def _run_forked(index: int) -> tuple[Section, list[dict[str, str]], float]:
+    assert _FORKED is not None  # set by _run_stages before the pool forks
+    dataset, stages, ctx = _FORKED
+    return _run_stage(stages[index], dataset, ctx)
+
+
+def _run_stages(
+    dataset: Dataset, stages: Sequence[Stage], ctx: Context
+) -> Iterator[tuple[Section, list[dict[str, str]], float]]:
+    """Every stage's result, in stage order.
+
+    The stages are independent, so with more than one job they run side by side in forked
+    worker processes, each stage on one core (its inner loops with ``jobs=1``: their results
+    do not depend on the number of workers, so the report is the same). Stages sharing
+    ``ctx.cached`` values recompute them in each worker that needs them. A Dask executor, one
+    job, or a platform without ``fork`` runs them here one after the other.
+    """
+    n_jobs = default_jobs() if ctx.jobs is None else ctx.jobs
+    fork = "fork" in multiprocessing.get_all_start_methods()
+    if n_jobs <= 1 or len(stages) <= 1 or ctx.executor is not None or not fork:
+        for stage in stages:
+            yield _run_stage(stage, dataset, ctx)
+        return
+    global _FORKED
+    _FORKED = (dataset, stages, replace(ctx, jobs=1, shared={}))
+    try:
+        with ProcessPoolExecutor(
+            max_workers=min(n_jobs, len(stages)), mp_context=multiprocessing.get_context("fork")
+        ) as pool:
+            futures = [pool.submit(_run_forked, i) for i in range(len(stages))]
+            for future in futures:
+                yield future.result()
+    finally:
+        _FORKED = None
 
 
 def dataset_hash(path: str | Path) -> str:

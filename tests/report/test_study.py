@@ -22,8 +22,14 @@ def small_study(tmp_path_factory):
     return save_dataset(ds, tmp_path_factory.mktemp("data") / "small-study")
 
 
-def test_every_section_is_present(small_study, tmp_path):
-    result = report_dataset(small_study, tmp_path / "report", seed=1, jobs=1, progress=False)
+@pytest.fixture(scope="module")
+def one_process_report(small_study, tmp_path_factory):
+    out = tmp_path_factory.mktemp("report") / "report"
+    return report_dataset(small_study, out, seed=1, jobs=1, progress=False)
+
+
+def test_every_section_is_present(one_process_report):
+    result = one_process_report
     md = (result.out / "report.md").read_text()
     for stage in STAGES:
         assert f"## {stage.title}" in md, stage.title
@@ -47,6 +53,20 @@ def test_every_section_is_present(small_study, tmp_path):
     missing = [s.key for s in result.sections for b in s.blocks if type(b).__name__ == "Missing"]
     # the small study has no questionnaire; everything else must be computed
     assert missing == ["questionnaire"]
+
+
+def test_stages_in_parallel_give_the_same_report(small_study, one_process_report, tmp_path):
+    parallel = report_dataset(small_study, tmp_path / "two", seed=1, jobs=2, progress=False)
+    one = one_process_report.out
+    names = sorted(p.name for p in (one / "tables").iterdir())
+    assert names == sorted(p.name for p in (parallel.out / "tables").iterdir())
+    for name in names:
+        assert (one / "tables" / name).read_bytes() == (
+            parallel.out / "tables" / name
+        ).read_bytes(), name
+    assert (one / "report.md").read_text() == (parallel.out / "report.md").read_text()
+    pd.testing.assert_frame_equal(one_process_report.warnings, parallel.warnings)
+    assert list(parallel.timings["stage"]) == [s.key for s in STAGES]
 
 
 def test_dataset_without_hai_says_why(small_study, tmp_path):
