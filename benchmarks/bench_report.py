@@ -1,41 +1,49 @@
-"""Stage timings of the report on the default simulated study (targets: under 60 s cached,
-under 3 minutes with the simulation).
+"""Benchmark: ``papa report`` on the default study (30 sessions), 2 worker processes vs 1.
 
-Baseline, measured in the same run: loading and validating the dataset alone, the floor
-under any report. Run: ``.venv/bin/python benchmarks/bench_report.py [--data DIR]``.
+Ours: the whole command in a fresh process with ``--jobs 2`` (stages side by side). Baseline,
+measured in the same run: the same command with ``--jobs 1``. Both reports must be identical
+(every table, ``report.md``); the script checks that too. The default study is simulated
+first into a temporary folder (seed 2019, as ``make report``).
+
+Target (issue 20): >= 1.7x faster on 2 cores.
+
+    .venv/bin/python benchmarks/bench_report.py
 """
 
 from __future__ import annotations
 
-import argparse
+import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
 
-from papa_analysis.io import load_dataset
-from papa_analysis.report.study import ensure_default_study, report_dataset
+PAPA = Path(sys.executable).with_name("papa")
+
+
+def timed(*args: str) -> float:
+    t0 = time.perf_counter()
+    subprocess.run([str(PAPA), *args], check=True, capture_output=True)
+    return time.perf_counter() - t0
+
+
+def same_report(a: Path, b: Path) -> bool:
+    files = sorted(p.relative_to(a) for p in (a / "tables").iterdir())
+    files.append(Path("report.md"))
+    return all((a / f).read_bytes() == (b / f).read_bytes() for f in files)
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--data", default="reports/default-study/data")
-    parser.add_argument("--seed", type=int, default=2019)
-    args = parser.parse_args()
-    start = time.perf_counter()
-    simulated = ensure_default_study(args.data, seed=args.seed)
-    t_sim = time.perf_counter() - start
-    start = time.perf_counter()
-    load_dataset(args.data)
-    t_load = time.perf_counter() - start
-    with tempfile.TemporaryDirectory() as out:
-        start = time.perf_counter()
-        result = report_dataset(args.data, Path(out), seed=args.seed, progress=False)
-        t_report = time.perf_counter() - start
-    print(f"simulate default study: {t_sim:6.1f} s ({'simulated' if simulated else 'cached'})")
-    for row in result.timings.itertuples():
-        print(f"  stage {row.stage:<18}{row.seconds:6.1f} s")
-    print(f"report (load + every stage + writing): {t_report:6.1f} s; target < 60 s cached")
-    print(f"baseline, load + validate only:        {t_load:6.1f} s")
+    with tempfile.TemporaryDirectory() as tmp:
+        data = Path(tmp) / "default-study"
+        timed("simulate", "--out", str(data), "--seed", "2019", "--jobs", "2")
+        ours = timed("report", str(data), "--seed", "2019", "--jobs", "2", "--out", f"{tmp}/r2")
+        one = timed("report", str(data), "--seed", "2019", "--jobs", "1", "--out", f"{tmp}/r1")
+        identical = same_report(Path(tmp) / "r1", Path(tmp) / "r2")
+    print("papa report on the default study (30 sessions)")
+    print(f"  ours, --jobs 2                {ours:7.1f} s  (target >= 1.7x the baseline)")
+    print(f"  baseline: --jobs 1            {one:7.1f} s  (x{one / ours:.2f})")
+    print(f"  tables and report.md identical: {identical}")
 
 
 if __name__ == "__main__":

@@ -136,22 +136,13 @@ def build_model(dataset: Dataset, ctx: Context, section: Section) -> None:
             "same when the model predicts better than chance",
         )
     )
-    fits = [
-        fit_pickup(
-            dataset,
-            conditions=["HHI"],
-            random_state=ctx.seed,
-            jobs=ctx.jobs,
-            executor=ctx.executor,
-        ),
-        fit_pass(
-            dataset,
-            conditions=["HHI"],
-            random_state=ctx.seed,
-            jobs=ctx.jobs,
-            executor=ctx.executor,
-        ),
-    ]
+    options = {
+        "conditions": ["HHI"],
+        "random_state": ctx.seed,
+        "jobs": ctx.jobs,
+        "executor": ctx.executor,
+    }
+    fits = [fit_pickup(dataset, **options), fit_pass(dataset, **options)]
     section.add(
         Text(
             "sigma and delta fitted to the HHI decisions by maximum likelihood "
