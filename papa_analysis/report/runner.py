@@ -161,9 +161,13 @@ _FORKED: tuple[Dataset, Sequence[Stage], Context] | None = None
 
 
 def _run_forked(index: int) -> tuple[Section, list[dict[str, str]], float]:
+    from threadpoolctl import threadpool_limits
+
     assert _FORKED is not None  # set by _run_stages before the pool forks
     dataset, stages, ctx = _FORKED
-    return _run_stage(stages[index], dataset, ctx)
+    # one core per stage: BLAS threads of side-by-side stages would contend for the same cores
+    with threadpool_limits(1):
+        return _run_stage(stages[index], dataset, ctx)
 
 
 def _run_stages(
