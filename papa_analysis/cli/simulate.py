@@ -6,7 +6,7 @@ import argparse
 import time
 from dataclasses import replace
 
-from papa_analysis.cli._common import add_command
+from papa_analysis.cli._common import add_command, add_engine_options
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -48,9 +48,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--practice", action="store_true", help="prepend the paper's two practice blocks"
     )
-    parser.add_argument(
-        "--jobs", type=int, default=None, help="worker processes (default: all cores)"
-    )
+    add_engine_options(parser)
     parser.add_argument(
         "--format", choices=("parquet", "csv"), default="parquet", help="table file format"
     )
@@ -67,6 +65,7 @@ def run(args: argparse.Namespace) -> int:
     """Simulate, save, and print a one-line summary; 0 on success."""
     from papa_analysis.io import save_dataset
     from papa_analysis.io.save import check_target
+    from papa_analysis.parallel import open_executor
     from papa_analysis.simulate import StudyConfig, simulate_study
 
     check_target(args.out, overwrite=args.overwrite, flag="--overwrite")
@@ -76,16 +75,18 @@ def run(args: argparse.Namespace) -> int:
     )
     config = replace(base, protocol=protocol)
     start = time.perf_counter()
-    dataset = simulate_study(
-        n_hhi=args.hhi,
-        n_deception=args.hai_deception,
-        n_informed=args.hai_informed,
-        random_state=args.seed,
-        config=config,
-        jobs=args.jobs,
-        progress=True,
-        name=args.name,
-    )
+    with open_executor(args.scheduler) as executor:
+        dataset = simulate_study(
+            n_hhi=args.hhi,
+            n_deception=args.hai_deception,
+            n_informed=args.hai_informed,
+            random_state=args.seed,
+            config=config,
+            jobs=args.jobs,
+            executor=executor,
+            progress=True,
+            name=args.name,
+        )
     elapsed = time.perf_counter() - start
     # The simulator's tables are valid by construction (tests/simulate validates them).
     path = save_dataset(

@@ -5,6 +5,7 @@ from __future__ import annotations
 import hashlib
 import json
 from pathlib import Path
+from typing import Any
 
 from papa_analysis import __version__
 from papa_analysis.inputs import RandomState, check_integer, check_random_state, is_integer
@@ -29,6 +30,7 @@ def report_dataset(
     *,
     random_state: RandomState = 0,
     jobs: int | None = 1,
+    executor: Any = None,
     progress: bool = False,
 ) -> ReportResult:
     """Load the dataset folder ``data`` and write its report.
@@ -49,6 +51,9 @@ def report_dataset(
     jobs : int, optional
         Worker processes for the parallel steps (default 1, this process; ``None``: all
         cores).
+    executor : dask.distributed.Client, optional
+        Run the pairwise EMDs, gap statistics and fits there instead of the local pool
+        (:func:`papa_analysis.parallel.open_executor`); results are the same.
     progress : bool, default False
         Progress bar per stage.
 
@@ -58,7 +63,12 @@ def report_dataset(
     """
     dataset = load_dataset(data)
     target = Path(out) if out is not None else Path("reports") / dataset.meta.name
-    ctx = Context(random_state=report_seed(random_state), jobs=jobs, options={"data": str(data)})
+    ctx = Context(
+        random_state=report_seed(random_state),
+        jobs=jobs,
+        executor=executor,
+        options={"data": str(data)},
+    )
     return build_report(dataset, target, STAGES, context=ctx, dataset_path=data, progress=progress)
 
 
@@ -81,7 +91,9 @@ def report_seed(random_state: RandomState) -> int:
     return int(check_random_state(random_state).integers(2**31))
 
 
-def ensure_default_study(path: str | Path, *, random_state: int, jobs: int | None = 1) -> bool:
+def ensure_default_study(
+    path: str | Path, *, random_state: int, jobs: int | None = 1, executor: Any = None
+) -> bool:
     """Simulate the default study into ``path`` unless the same one is already there.
 
     A stamp file beside the folder (``<path>.stamp.json``) records the seed
@@ -102,7 +114,9 @@ def ensure_default_study(path: str | Path, *, random_state: int, jobs: int | Non
                 return False
         except json.JSONDecodeError:
             pass  # a damaged stamp only means simulating again
-    dataset = simulate_study(random_state=seed, jobs=jobs, progress=True, name="default-study")
+    dataset = simulate_study(
+        random_state=seed, jobs=jobs, executor=executor, progress=True, name="default-study"
+    )
     save_dataset(dataset, target, overwrite=True, validate=False)
     stamp.write_text(json.dumps(wanted, indent=2) + "\n")
     return True

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 import pandas as pd
+import pytest
 
 from papa_analysis.cli import main
 from papa_analysis.io import save_dataset
@@ -12,10 +13,14 @@ from papa_analysis.report.study import STAGES, ensure_default_study, report_data
 from papa_analysis.simulate import Protocol, StudyConfig, simulate_study
 
 
-def test_every_section_is_present(small_study, tmp_path):
-    result = report_dataset(
-        small_study, tmp_path / "report", random_state=1, jobs=1, progress=False
-    )
+@pytest.fixture(scope="module")
+def one_process_report(small_study, tmp_path_factory):
+    out = tmp_path_factory.mktemp("report") / "report"
+    return report_dataset(small_study, out, random_state=1, jobs=1, progress=False)
+
+
+def test_every_section_is_present(one_process_report):
+    result = one_process_report
     md = (result.out / "report.md").read_text()
     for stage in STAGES:
         assert f"## {stage.title}" in md, stage.title
@@ -49,6 +54,20 @@ def test_every_section_is_present(small_study, tmp_path):
     # first screen says so
     assert missing == ["questionnaire"]
     assert [b.what for b in result.sections[0].blocks if _is_missing(b)] == ["Exit questionnaire"]
+
+
+def test_stages_in_parallel_give_the_same_report(small_study, one_process_report, tmp_path):
+    parallel = report_dataset(small_study, tmp_path / "two", random_state=1, jobs=2, progress=False)
+    one = one_process_report.out
+    names = sorted(p.name for p in (one / "tables").iterdir())
+    assert names == sorted(p.name for p in (parallel.out / "tables").iterdir())
+    for name in names:
+        assert (one / "tables" / name).read_bytes() == (
+            parallel.out / "tables" / name
+        ).read_bytes(), name
+    assert (one / "report.md").read_text() == (parallel.out / "report.md").read_text()
+    pd.testing.assert_frame_equal(one_process_report.warnings, parallel.warnings)
+    assert list(parallel.timings["stage"]) == [s.key for s in STAGES]
 
 
 def test_dataset_without_hai_says_why(small_study, tmp_path):

@@ -32,7 +32,12 @@ def build(dataset: Dataset, ctx: Context, section: Section) -> None:
     if not trials["passed"].fillna(False).any():
         raise NotIdentifiableError("no HHI trial has a pass")
     clusters = pass_location_clusters(
-        trials, blocks=dataset.blocks, random_state=ctx.random_state, jobs=ctx.jobs, progress=False
+        trials,
+        blocks=dataset.blocks,
+        random_state=ctx.random_state,
+        jobs=ctx.jobs,
+        executor=ctx.executor,
+        progress=False,
     )
     fig, bars = gap_figure(figure4_data(clusters.gaps), clusters.centres, dataset.geometry)
     if not bars["sd_drawn"].all():
