@@ -33,7 +33,9 @@ def client():
 
 @pytest.fixture(scope="module")
 def study():
-    return simulate_study(n_hhi=2, n_deception=1, n_informed=1, seed=5, config=SMALL, jobs=1)
+    return simulate_study(
+        n_hhi=2, n_deception=1, n_informed=1, random_state=5, config=SMALL, jobs=1
+    )
 
 
 def _assert_same_dataset(a, b):
@@ -48,9 +50,11 @@ def test_the_cluster_has_two_worker_processes(client):
 
 
 def test_simulation_on_the_cluster_equals_the_local_pool(client, study):
-    local = simulate_study(n_hhi=2, n_deception=1, n_informed=1, seed=5, config=SMALL, jobs=2)
+    local = simulate_study(
+        n_hhi=2, n_deception=1, n_informed=1, random_state=5, config=SMALL, jobs=2
+    )
     remote = simulate_study(
-        n_hhi=2, n_deception=1, n_informed=1, seed=5, config=SMALL, executor=client
+        n_hhi=2, n_deception=1, n_informed=1, random_state=5, config=SMALL, executor=client
     )
     _assert_same_dataset(local, remote)
     _assert_same_dataset(study, remote)

@@ -84,8 +84,8 @@ def simulated_power(
     Parameters
     ----------
     replicate : callable
-        ``replicate(n, seed) -> Outcome``: simulate one data set of size ``n`` from the
-        ``numpy.random.SeedSequence`` ``seed`` and test it. A module-level function or a
+        ``replicate(n, random_state) -> Outcome``: simulate one data set of size ``n`` from
+        the ``numpy.random.SeedSequence`` ``random_state`` and test it. A module-level function or a
         ``functools.partial`` of one (it is sent to worker processes).
     sizes : sequence of int
         Sample sizes (each >= 1, no repeats), in the order of the table.
@@ -204,7 +204,7 @@ def check_sizes(sizes: Sequence[int]) -> list[int]:
 
 def normal_anova_replicate(
     n: int,
-    seed: np.random.SeedSequence,
+    random_state: np.random.SeedSequence,
     *,
     means: Sequence[float] = (0.0, 0.0, 0.5),
     sd: float = 1.0,
@@ -220,7 +220,7 @@ def normal_anova_replicate(
     ----------
     n : int
         Observations per group (>= 2).
-    seed : numpy.random.SeedSequence
+    random_state : numpy.random.SeedSequence
         Random stream.
     means : sequence of float
         Group means (at least 2 groups).
@@ -247,7 +247,7 @@ def normal_anova_replicate(
         raise InputError(f"normal_anova_replicate: n must be >= 2 per group, got {n!r}")
     if len(means) < 2:
         raise InputError(f"normal_anova_replicate: need >= 2 group means, got {list(means)}")
-    rng = np.random.default_rng(seed)
+    rng = np.random.default_rng(random_state)
     samples = rng.normal(np.asarray(means, dtype=float)[:, None], sd, (len(means), n))
     p = float(f_oneway(*samples).pvalue)
     return Outcome(reject=p < alpha, statistic=p)

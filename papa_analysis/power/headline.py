@@ -147,7 +147,11 @@ TESTS: dict[str, StudyTest] = {
 
 
 def study_replicate(
-    n: int, seed: np.random.SeedSequence, *, test: str, config: StudyConfig | None = None
+    n: int,
+    random_state: np.random.SeedSequence,
+    *,
+    test: str,
+    config: StudyConfig | None = None,
 ) -> Outcome:
     """Simulate one study of ``n`` pairs per condition and run the test ``test`` on it.
 
@@ -155,8 +159,8 @@ def study_replicate(
     ----------
     n : int
         Pairs (sessions) per simulated condition.
-    seed : numpy.random.SeedSequence
-        The study's random stream.
+    random_state : numpy.random.SeedSequence
+        The study's random stream (the simulator's seed is its first 32-bit word).
     test : str
         A key of :data:`TESTS`.
     config : StudyConfig, optional
@@ -183,7 +187,7 @@ def study_replicate(
         n_hhi=counts["HHI"],
         n_deception=counts["HAI-deception"],
         n_informed=counts["HAI-informed"],
-        seed=int(seed.generate_state(1)[0]),
+        random_state=int(random_state.generate_state(1)[0]),
         config=config,
         jobs=1,
     )

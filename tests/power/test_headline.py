@@ -16,7 +16,9 @@ SMALL = StudyConfig(protocol=Protocol(n_blocks=2, n_trials=20))
 
 @pytest.fixture(scope="module")
 def study():
-    return simulate_study(n_hhi=3, n_deception=3, n_informed=3, seed=8, config=SMALL, jobs=1)
+    return simulate_study(
+        n_hhi=3, n_deception=3, n_informed=3, random_state=8, config=SMALL, jobs=1
+    )
 
 
 def test_the_study_tests_decide_as_the_report_does(study):
