@@ -80,8 +80,8 @@ def run(args: argparse.Namespace) -> int:
     out.mkdir(exist_ok=True)
     result.summary.to_csv(out / "power.csv", index=False)
     result.replicates.to_csv(out / "replicates.csv", index=False)
-    ax = plot_power_curve(result.summary, title=TESTS[args.test].title)
-    ax.figure.savefig(out / "power_curve.png", dpi=150)
+    ax = plot_power_curve(result.summary, title=TESTS[args.test].title).ax
+    ax.figure.savefig(out / "power_curve.png", dpi=150, bbox_inches="tight")
     plt.close(ax.figure)
     print(f"power of {args.test}: {TESTS[args.test].title} (seed {args.seed})")
     print(result.summary.to_string(index=False, float_format=lambda v: f"{v:.3f}"))

@@ -24,8 +24,14 @@ import numpy as np
 import pandas as pd
 
 from papa_analysis.errors import InputError
+from papa_analysis.inputs import (
+    RandomState,
+    check_integer,
+    is_integer,
+    require_columns,
+    seed_sequence,
+)
 from papa_analysis.parallel import parallel_map
-from papa_analysis.scalars import is_integer
 
 ALPHA: float = 0.05
 
@@ -74,8 +80,8 @@ def simulated_power(
     sizes: Sequence[int],
     replicates: int,
     *,
-    random_state: int | None = None,
-    jobs: int | None = None,
+    random_state: RandomState = None,
+    jobs: int | None = 1,
     executor: Any = None,
     progress: bool = False,
 ) -> PowerResult:
@@ -91,10 +97,12 @@ def simulated_power(
         Sample sizes (each >= 1, no repeats), in the order of the table.
     replicates : int
         Simulated data sets per size (>= 1).
-    random_state : int, optional
-        Root seed; ``None`` draws fresh entropy (not reproducible).
+    random_state : int, numpy.random.Generator, SeedSequence or None
+        Root of every replicate's stream; ``None`` draws fresh entropy (not reproducible).
+        Replicate ``r`` of size ``n`` draws from the root's child ``(n, r)``, so a run with
+        more sizes or replicates extends a smaller one.
     jobs : int, optional
-        Local worker processes (default all cores; 1 runs here).
+        Local worker processes (default 1: here; None: all cores).
     executor : dask.distributed.Client, optional
         Run the replicates there instead (:func:`papa_analysis.parallel.open_executor`).
     progress : bool
@@ -107,7 +115,8 @@ def simulated_power(
     Raises
     ------
     InputError
-        For an empty or invalid ``sizes``, ``replicates < 1`` or a negative seed.
+        For a ``replicate`` that is not callable, an empty or invalid ``sizes``,
+        ``replicates < 1`` or an invalid ``random_state``.
 
     Examples
     --------
@@ -119,17 +128,16 @@ def simulated_power(
     >>> bool(res.summary["power"].iloc[1] > res.summary["power"].iloc[0])
     True
     """
-    sizes = check_sizes(sizes)
-    if not (is_integer(replicates) and replicates >= 1):
-        raise InputError(f"simulated_power: replicates must be an integer >= 1, got {replicates!r}")
-    if random_state is not None and not (is_integer(random_state) and random_state >= 0):
+    if not callable(replicate):
         raise InputError(
-            f"simulated_power: random_state must be a non-negative integer or None, "
-            f"got {random_state!r}"
+            f"simulated_power: replicate must be a function (n, random_state) -> Outcome, "
+            f"got {type(replicate).__name__}"
         )
-    entropy = np.random.SeedSequence(random_state).entropy
+    sizes = check_sizes(sizes)
+    check_integer(replicates, "simulated_power: replicates", minimum=1)
+    root = seed_sequence(random_state)
     work = [
-        (replicate, n, r, np.random.SeedSequence(entropy, spawn_key=(n, r)))
+        (replicate, n, r, np.random.SeedSequence(root.entropy, spawn_key=(*root.spawn_key, n, r)))
         for n in sizes
         for r in range(replicates)
     ]
@@ -173,6 +181,9 @@ def summarise(replicates: pd.DataFrame) -> pd.DataFrame:
     >>> summarise(rows)[["power", "mc_se"]].round(3).values.tolist()
     [[0.75, 0.217]]
     """
+    require_columns(replicates, "summarise: replicates", ["n", "reject", "note"])
+    if replicates.empty:
+        raise InputError("summarise: replicates has no rows")
     grouped = replicates.groupby("n", sort=False)
     out = pd.DataFrame(
         {

@@ -32,6 +32,7 @@ from typing import Any
 import numpy as np
 
 from papa_analysis.errors import InputError, PapaError
+from papa_analysis.inputs import RandomState, check_integer
 from papa_analysis.io.dataset import Dataset
 from papa_analysis.power.engine import Outcome, PowerResult, simulated_power
 from papa_analysis.simulate import StudyConfig, simulate_study
@@ -149,8 +150,8 @@ TESTS: dict[str, StudyTest] = {
 def study_replicate(
     n: int,
     random_state: np.random.SeedSequence,
-    *,
     test: str,
+    *,
     config: StudyConfig | None = None,
 ) -> Outcome:
     """Simulate one study of ``n`` pairs per condition and run the test ``test`` on it.
@@ -182,6 +183,12 @@ def study_replicate(
     True
     """
     spec = _test(test)
+    check_integer(n, "study_replicate: n", minimum=1)
+    if not isinstance(random_state, np.random.SeedSequence):
+        raise InputError(
+            "study_replicate: random_state must be a numpy.random.SeedSequence, "
+            f"got {type(random_state).__name__}"
+        )
     counts = dict.fromkeys(ALL_CONDITIONS, 0) | dict.fromkeys(spec.conditions, n)
     dataset = simulate_study(
         n_hhi=counts["HHI"],
@@ -203,8 +210,8 @@ def study_power(
     replicates: int,
     *,
     config: StudyConfig | None = None,
-    random_state: int | None = None,
-    jobs: int | None = None,
+    random_state: RandomState = None,
+    jobs: int | None = 1,
     executor: Any = None,
     progress: bool = False,
 ) -> PowerResult:
@@ -223,7 +230,7 @@ def study_power(
     config : StudyConfig, optional
         The simulated population and protocol (default: the default population, the
         paper's 2 blocks of 150 trials).
-    random_state : int, optional
+    random_state : int, numpy.random.Generator, SeedSequence or None
         Root seed (see :func:`~papa_analysis.power.engine.simulated_power`).
     jobs, executor, progress
         As :func:`~papa_analysis.power.engine.simulated_power`.
@@ -261,6 +268,6 @@ def study_power(
 
 
 def _test(name: str) -> StudyTest:
-    if name not in TESTS:
+    if not isinstance(name, str) or name not in TESTS:
         raise InputError(f"power: unknown test {name!r}; expected one of {list(TESTS)}")
     return TESTS[name]

@@ -6,7 +6,8 @@ from typing import TYPE_CHECKING
 
 import pandas as pd
 
-from papa_analysis.errors import InputError
+from papa_analysis.inputs import require_columns
+from papa_analysis.plotting import Plot, axes_or_new
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -14,12 +15,12 @@ if TYPE_CHECKING:
 
 def plot_power_curve(
     summary: pd.DataFrame,
-    ax: Axes | None = None,
     *,
     title: str | None = None,
     target: float | None = 0.8,
     xlabel: str = "pairs per condition",
-) -> Axes:
+    ax: Axes | None = None,
+) -> Plot:
     """Draw power against ``n`` with ±2 Monte-Carlo standard errors.
 
     Parameters
@@ -27,39 +28,36 @@ def plot_power_curve(
     summary : pandas.DataFrame
         :attr:`~papa_analysis.power.engine.PowerResult.summary` (columns ``n``, ``power``,
         ``mc_se``, ``replicates``).
-    ax : matplotlib.axes.Axes, optional
-        Axes to draw on; default a new figure.
     title : str, optional
         Axes title.
     target : float or None, default 0.8
         Draw this power as a dashed line (None: none).
     xlabel : str
         Label of the size axis.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on; default a new figure.
 
     Returns
     -------
-    matplotlib.axes.Axes
+    Plot
+        The axes, and the rows drawn (``n``, ``power``, ``mc_se``, ``replicates``), by ``n``.
 
     Raises
     ------
     InputError
-        If a column is missing.
+        If ``summary`` is not a DataFrame or a column is missing.
 
     Examples
     --------
     >>> s = pd.DataFrame({"n": [4, 10], "power": [0.3, 0.9], "mc_se": [0.1, 0.07],
     ...                   "replicates": [20, 20]})
-    >>> ax = plot_power_curve(s, title="example")
-    >>> ax.get_ylabel()
+    >>> drawn = plot_power_curve(s, title="example")
+    >>> drawn.ax.get_ylabel()
     'power'
     """
-    missing = [c for c in ("n", "power", "mc_se", "replicates") if c not in summary.columns]
-    if missing:
-        raise InputError(f"plot_power_curve: summary lacks columns {missing}")
-    if ax is None:
-        import matplotlib.pyplot as plt
-
-        _, ax = plt.subplots(figsize=(5.5, 3.8), layout="constrained")
+    columns = ["n", "power", "mc_se", "replicates"]
+    require_columns(summary, "plot_power_curve: summary", columns)
+    ax = axes_or_new(ax, (5.5, 3.8))
     rows = summary.sort_values("n")
     ax.errorbar(rows["n"], rows["power"], yerr=2 * rows["mc_se"], marker="o", color="k", capsize=3)
     if target is not None:
@@ -74,4 +72,4 @@ def plot_power_curve(
     ax.set_xticks(rows["n"])
     note = "error bars: ±2 Monte-Carlo SE; replicates per size: " + ", ".join(map(str, counts))
     ax.annotate(note, (0.01, 0.01), xycoords="axes fraction", fontsize=7, color="0.4")
-    return ax
+    return Plot(ax, rows[columns].reset_index(drop=True))

@@ -77,7 +77,7 @@ def test_summary_counts_failures_as_non_rejections():
         ([4, 0], 5, 1, "sizes must be integers >= 1"),
         ([4, 4], 5, 1, "sizes repeat"),
         ([4], 0, 1, "replicates must be an integer >= 1"),
-        ([4], 5, -1, "random_state must be a non-negative integer"),
+        ([4], 5, -1, "random_state: expected a non-negative int"),
     ],
 )
 def test_bad_arguments_are_named(sizes, reps, seed, message):

@@ -62,8 +62,8 @@ def test_power_curve_figure():
     summary = pd.DataFrame(
         {"n": [4, 10], "power": [0.2, 0.9], "mc_se": [0.09, 0.07], "replicates": [20, 20]}
     )
-    ax = plot_power_curve(summary, title="t")
+    ax = plot_power_curve(summary, title="t").ax
     assert ax.get_xlabel() == "pairs per condition"
     assert list(ax.get_xticks()) == [4, 10]
-    with pytest.raises(InputError, match="lacks columns"):
+    with pytest.raises(InputError, match="lacks column"):
         plot_power_curve(summary.drop(columns="mc_se"))
