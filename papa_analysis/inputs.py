@@ -261,7 +261,8 @@ def require_columns(table: object, name: str, columns: Sequence[str]) -> pd.Data
     Raises
     ------
     InputError
-        Naming every missing column and the columns the table has.
+        Naming every missing column and the columns the table has, or a column name that
+        is not a string.
 
     Examples
     --------
@@ -271,6 +272,12 @@ def require_columns(table: object, name: str, columns: Sequence[str]) -> pd.Data
     papa_analysis.errors.InputError: frames lacks column(s) ['y']; it has ['x']
     """
     frame = require_frame(table, name)
+    named = [c for c in columns if not isinstance(c, str)]
+    if named:
+        # a misplaced table or list here would otherwise fail as "unhashable" in pandas
+        raise InputError(
+            f"{name}: column names must be strings, got {[type(c).__name__ for c in named]}"
+        )
     missing = [c for c in columns if c not in frame.columns]
     if missing:
         raise InputError(
@@ -300,3 +307,101 @@ def finite_column(df: pd.DataFrame, name: str, column: str) -> np.ndarray:
             "explicitly before testing"
         )
     return values
+
+
+def require_instance(obj: object, name: str, kind: type | tuple[type, ...], what: str) -> Any:
+    """Return ``obj`` if it is an instance of ``kind``, else :class:`InputError`.
+
+    Parameters
+    ----------
+    obj : object
+        The argument to check.
+    name : str
+        How the message names the argument (e.g. ``"log_likelihood: design"``).
+    kind : type or tuple of type
+        The accepted class(es).
+    what : str
+        What the message says was expected (e.g. ``"a Design from pickup_design"``).
+
+    Examples
+    --------
+    >>> require_instance(3, "n", int, "an int")
+    3
+    >>> require_instance(None, "format_analysis: result", int, "a DecisionTreeAnalysis")
+    Traceback (most recent call last):
+    ...
+    papa_analysis.errors.InputError: format_analysis: result: expected a ..., got None
+    """
+    if not isinstance(obj, kind):
+        got = "None" if obj is None else type(obj).__name__
+        raise InputError(f"{name}: expected {what}, got {got}")
+    return obj
+
+
+def require_dataset(dataset: object, name: str) -> Any:
+    """Return ``dataset`` if it looks like a ``papa_analysis.io.Dataset``, else InputError.
+
+    Duck-typed (it has ``frames``, ``trials``, ``geometry`` and ``meta``): this module sits
+    below :mod:`papa_analysis.io` in the package's dependency order.
+
+    Examples
+    --------
+    >>> require_dataset(pd.DataFrame(), "pickup_decisions: dataset")
+    Traceback (most recent call last):
+    ...
+    papa_analysis.errors.InputError: pickup_decisions: dataset: expected ..., got DataFrame
+    """
+    if not all(hasattr(dataset, a) for a in ("frames", "trials", "geometry", "meta")):
+        got = "None" if dataset is None else type(dataset).__name__
+        raise InputError(
+            f"{name}: expected a papa_analysis.io.Dataset (from load_dataset), got {got}"
+        )
+    return dataset
+
+
+def check_numbers(value: Any, name: str, *, finite: bool = False) -> float | np.ndarray:
+    """``value`` as a float, or as a non-empty float array, if it holds real numbers.
+
+    For the public entry points of the model's equations: a scalar stays a Python float
+    (so the scalar equations keep their scalar results), anything else becomes a float
+    array; NaN passes (a missing distance gives a missing drive) unless ``finite``.
+    Booleans, strings, ``None``, empty, ragged and non-numeric inputs are refused.
+
+    Examples
+    --------
+    >>> check_numbers(2, "x"), check_numbers([0.5, np.nan], "x")
+    (2.0, array([0.5, nan]))
+    >>> check_numbers([], "decision_rate: x")
+    Traceback (most recent call last):
+    ...
+    papa_analysis.errors.InputError: decision_rate: x: expected a real number or ..., got []
+    >>> check_numbers([1.0, np.inf], "alpha", finite=True)
+    Traceback (most recent call last):
+    ...
+    papa_analysis.errors.InputError: alpha must be finite, got [1.0, inf]
+    """
+    if isinstance(value, numbers.Real) and not isinstance(value, bool | np.bool_):
+        out: float | np.ndarray = float(value)
+    else:
+        out = _number_array(value)
+        if out is None:
+            shown = repr(value) if len(repr(value)) < 60 else type(value).__name__
+            raise InputError(
+                f"{name}: expected a real number or a non-empty array of them, got {shown}"
+            )
+    if finite and not np.all(np.isfinite(out)):
+        shown = out if np.ndim(out) == 0 else np.ravel(out)[:10].tolist()
+        raise InputError(f"{name} must be finite, got {shown}")
+    return out
+
+
+def _number_array(value: Any) -> np.ndarray | None:
+    """``value`` as a non-empty float array if it holds only integers or floats, else None."""
+    if isinstance(value, str | bytes) or value is None:
+        return None
+    try:
+        arr = np.asarray(value)
+    except ValueError:  # a ragged sequence
+        return None
+    numeric = np.issubdtype(arr.dtype, np.integer) or np.issubdtype(arr.dtype, np.floating)
+    return arr.astype(float) if arr.size and numeric else None

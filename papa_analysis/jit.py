@@ -21,12 +21,13 @@ from pathlib import Path
 from typing import Any, TypeVar
 
 from numba import njit
-from numba.extending import is_jitted
+from numba.extending import is_jitted, overload
 
 F = TypeVar("F", bound=Callable[..., Any])
 
 PACKAGE = __name__.split(".")[0]
 ROOT = Path(__file__).resolve().parent
+_PYTHON_ONLY: set[Callable[..., Any]] = set()
 
 
 def njit_cached(func: F | None = None, **options: Any) -> Any:
@@ -62,6 +63,51 @@ def njit_cached(func: F | None = None, **options: Any) -> Any:
     if is_jitted(dispatcher):  # not under NUMBA_DISABLE_JIT=1
         _flush_if_stale(dispatcher, func)
     return dispatcher
+
+
+def python_only(check: F) -> F:
+    """Let compiled code call the input check ``check`` at no cost: there it returns its value.
+
+    For functions both called from Python (a public entry point, whose arguments need
+    checking) and compiled into hot loops (``register_jitable``, e.g. the model's
+    equations in the simulator's kernel, whose arguments are the kernel's own floats).
+    ``check(value, name)`` (and ``finite=`` after them, if it takes it) runs as written
+    when called from Python; numba
+    compiles a call of it as ``value`` itself, inlined, so no work is left in the loop.
+    The same applies to every compiled caller of ``check``; a second call for the same
+    ``check`` changes nothing.
+
+    Parameters
+    ----------
+    check : callable
+        ``check(value, name)`` returning the checked value, such as
+        :func:`papa_analysis.inputs.check_numbers` or :func:`~papa_analysis.inputs.check_number`.
+
+    Returns
+    -------
+    callable
+        ``check`` itself.
+
+    Examples
+    --------
+    >>> from numba import njit
+    >>> from papa_analysis.inputs import check_numbers
+    >>> from papa_analysis.model.equations import decision_rate
+    >>> python_only(check_numbers) is check_numbers  # already done by the model's equations
+    True
+    >>> njit(lambda x: decision_rate(x, 0.1))(0.5)  # compiled: no check, no error object
+    0.275
+    """
+
+    if check not in _PYTHON_ONLY:
+        _PYTHON_ONLY.add(check)
+
+        # numba compares this signature with the implementation's, annotations included
+        @overload(check, inline="always")
+        def _compiled(value, name, finite=False):  # noqa: ANN001
+            return lambda value, name, finite=False: value
+
+    return check
 
 
 def source_files(module_file: str | Path) -> list[Path]:

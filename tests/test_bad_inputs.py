@@ -1,13 +1,11 @@
 """Every public function meets wrong types and empty inputs with the project's errors.
 
-The walk calls each function in a module's ``__all__`` with every required positional
-argument set to one bad value (``None``, an empty DataFrame, an empty list, a bare object)
-and expects a :class:`~papa_analysis.errors.PapaError` (``InputError`` for bad input,
-``NotIdentifiableError`` when the data cannot answer), never a bare ``TypeError``,
-``AttributeError``, ``KeyError`` or ``IndexError`` from deep inside, nor a silent result.
-
-``KNOWN_GAPS`` lists the functions that still fail the walk (issue 16's last part); each is
-a strict expected failure, so fixing one makes this test insist that it leave the list.
+The walk calls each function in a module's ``__all__`` with every required argument
+(positional or keyword-only) set to one bad value (``None``, an empty DataFrame, an empty
+list, a bare object) and expects a :class:`~papa_analysis.errors.PapaError`
+(``InputError`` for bad input, ``NotIdentifiableError`` when the data cannot answer),
+never a bare ``TypeError``, ``AttributeError``, ``KeyError`` or ``IndexError`` from deep
+inside, nor a silent result.
 """
 
 from __future__ import annotations
@@ -30,54 +28,6 @@ BAD_INPUTS = {
     "object": object(),
 }
 
-KNOWN_GAPS = frozenset(
-    {
-        "papa_analysis.clustering.gap.max_se",
-        "papa_analysis.decisions.analysis.decision_tree_analysis",
-        "papa_analysis.decisions.analysis.format_analysis",
-        "papa_analysis.decisions.crossval.cross_validate_weka",
-        "papa_analysis.decisions.datasets.pass_decisions",
-        "papa_analysis.decisions.datasets.pickup_decisions",
-        "papa_analysis.decisions.model_prediction.model_prediction",
-        "papa_analysis.fit.bootstrap.bootstrap_estimates",
-        "papa_analysis.fit.bootstrap.percentile_intervals",
-        "papa_analysis.fit.bootstrap.resample_units",
-        "papa_analysis.fit.fit.fit_pass",
-        "papa_analysis.fit.fit.fit_pickup",
-        "papa_analysis.fit.likelihood.check_identifiable",
-        "papa_analysis.fit.likelihood.log_likelihood",
-        "papa_analysis.fit.likelihood.log_likelihood_and_gradient",
-        "papa_analysis.fit.likelihood.parameterisation",
-        "papa_analysis.fit.recovery.parameter_recovery",
-        "papa_analysis.fit.recovery.plot_recovery",
-        "papa_analysis.fit.recovery.recovery_summary",
-        "papa_analysis.heatmaps.plot.draw_layout",
-        "papa_analysis.heatmaps.signatures.dataset_signatures",
-        "papa_analysis.kinematics.speed.speed",
-        "papa_analysis.model.decision.fixed_points",
-        "papa_analysis.model.decision.hysteresis_sweep",
-        "papa_analysis.model.decision.integrate_decision",
-        "papa_analysis.model.decision.potential",
-        "papa_analysis.model.equations.decision_rate",
-        "papa_analysis.model.equations.heading_acceleration",
-        "papa_analysis.model.equations.pass_drive",
-        "papa_analysis.model.equations.pickup_drive",
-        "papa_analysis.model.equations.speed_acceleration",
-        "papa_analysis.model.equations.wrap_angle",
-        "papa_analysis.model.movement.movement_step",
-        "papa_analysis.model.movement.simulate_reach",
-        "papa_analysis.report.runner.build_report",
-        "papa_analysis.report.runner.dataset_hash",
-        "papa_analysis.simulate.protocol.pass_points",
-        "papa_analysis.simulate.study.simulate_block",
-        "papa_analysis.stats.anova.anova",
-        "papa_analysis.stats.anova.tukey",
-        "papa_analysis.stats.bayes.bayes_anova",
-        "papa_analysis.stats.measures.compare_groups",
-        "papa_analysis.stats.published.format_check",
-    }
-)
-
 
 def public_functions() -> dict[str, object]:
     names = ["papa_analysis"] + [
@@ -98,39 +48,30 @@ def public_functions() -> dict[str, object]:
 FUNCTIONS = public_functions()
 
 
-def required_positional(func) -> int:
-    return sum(
-        p.default is p.empty and p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)
-        for p in inspect.signature(func).parameters.values()
-    )
+def required_arguments(func) -> tuple[int, list[str]]:
+    """How many positional arguments ``func`` requires, and its required keyword-only ones."""
+    required = [p for p in inspect.signature(func).parameters.values() if p.default is p.empty]
+    positional = sum(p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD) for p in required)
+    return positional, [p.name for p in required if p.kind is p.KEYWORD_ONLY]
 
 
 def test_the_walk_sees_the_public_api():
     assert len(FUNCTIONS) > 100
     assert "papa_analysis.io.load.load_dataset" in FUNCTIONS
-    assert set(FUNCTIONS) >= KNOWN_GAPS, sorted(KNOWN_GAPS - set(FUNCTIONS))
 
 
 @pytest.mark.parametrize(
-    "qualname",
-    [
-        pytest.param(
-            q,
-            marks=pytest.mark.xfail(q in KNOWN_GAPS, reason="known gap, issue 16", strict=True),
-        )
-        for q, f in FUNCTIONS.items()
-        if required_positional(f)
-    ],
+    "qualname", [q for q, f in FUNCTIONS.items() if any(required_arguments(f))]
 )
 def test_bad_inputs_raise_papa_errors(qualname, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)  # nothing a call might write lands in the source tree
     func = FUNCTIONS[qualname]
-    n = required_positional(func)
+    n, keywords = required_arguments(func)
     for label, bad in BAD_INPUTS.items():
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             try:
-                func(*[bad] * n)
+                func(*[bad] * n, **dict.fromkeys(keywords, bad))
             except PapaError:
                 continue
             except Exception as exc:
@@ -144,6 +85,7 @@ def test_named_cases_of_the_issue():
     from papa_analysis.errors import InputError
     from papa_analysis.events import derive_events
     from papa_analysis.events.movements import planar_speed
+    from papa_analysis.heatmaps.plot import draw_layout
     from papa_analysis.io import load_dataset
     from tests.conftest import EXAMPLE
 
@@ -154,3 +96,6 @@ def test_named_cases_of_the_issue():
         planar_speed(np.arange(5.0), np.arange(4.0), np.arange(5.0))
     with pytest.raises(InputError, match="dataset folder path"):
         load_dataset(None)
+    # no required argument, so the walk cannot reach it: an optional geometry is checked too
+    with pytest.raises(InputError, match="draw_layout: geometry: expected a TaskGeometry"):
+        draw_layout([])

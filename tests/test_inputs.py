@@ -9,10 +9,13 @@ import pytest
 from papa_analysis.errors import InputError
 from papa_analysis.inputs import (
     check_integer,
+    check_numbers,
     check_random_state,
     is_finite_number,
     is_integer,
     require_columns,
+    require_dataset,
+    require_instance,
     seed_sequence,
 )
 from papa_analysis.parallel import spawn_seeds
@@ -107,3 +110,26 @@ def test_require_columns_names_table_missing_and_present_columns():
         require_columns(table, "frames", ["x", "y"])
     with pytest.raises(InputError, match="frames: expected a pandas DataFrame, got dict"):
         require_columns({"x": [1]}, "frames", ["x"])
+    with pytest.raises(
+        InputError, match=r"frames: column names must be strings, got \['DataFrame'\]"
+    ):
+        require_columns(table, "frames", [pd.DataFrame()])
+
+
+def test_check_numbers_keeps_scalars_scalar_and_refuses_non_numbers():
+    assert check_numbers(np.int64(2), "x") == 2.0 and isinstance(check_numbers(2, "x"), float)
+    assert check_numbers(pd.DataFrame({"a": [1, 2]}), "xyz").tolist() == [[1.0], [2.0]]
+    np.testing.assert_array_equal(check_numbers([1, np.nan], "x"), [1.0, np.nan])
+    for bad in (None, True, "1", [], pd.DataFrame(), object(), [1, [2, 3]], ["a"], [True]):
+        with pytest.raises(InputError, match=r"^f: x: expected a real number or a non-empty"):
+            check_numbers(bad, "f: x")
+    with pytest.raises(InputError, match=r"^f: x must be finite, got \[1.0, nan\]$"):
+        check_numbers([1, np.nan], "f: x", finite=True)
+
+
+def test_require_instance_and_require_dataset_name_argument_and_expectation():
+    assert require_instance(3, "n", int, "an int") == 3
+    with pytest.raises(InputError, match=r"^f: result: expected a Thing, got None$"):
+        require_instance(None, "f: result", int, "a Thing")
+    with pytest.raises(InputError, match=r"^f: dataset: expected a papa_analysis.io.Dataset"):
+        require_dataset(pd.DataFrame(), "f: dataset")

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import pytest
+
 from papa_analysis import jit
 
 
@@ -28,3 +30,17 @@ def test_the_key_changes_with_any_of_those_files(tmp_path, monkeypatch):
     first = jit.source_key.__wrapped__(package / "top.py")  # uncached: the files change
     (package / "sub" / "low.py").write_text("K = 2\n")
     assert jit.source_key.__wrapped__(package / "top.py") != first
+
+
+def test_python_only_checks_from_python_and_compiles_to_nothing():
+    from numba import njit
+
+    from papa_analysis.errors import InputError
+    from papa_analysis.inputs import check_numbers
+    from papa_analysis.model.equations import decision_rate, pass_drive
+
+    with pytest.raises(InputError, match="decision_rate: x: expected a real number"):
+        decision_rate(None, 0.1)
+    assert jit.python_only(check_numbers) is check_numbers  # idempotent
+    compiled = njit(lambda x, a: decision_rate(x, a) + pass_drive(0.9, 0.6, 1.4, 4.0))
+    assert compiled(0.5, 0.1) == decision_rate(0.5, 0.1) + pass_drive(0.9, 0.6, 1.4, 4.0)

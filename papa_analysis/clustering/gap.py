@@ -29,6 +29,7 @@ from papa_analysis.errors import InputError, NotIdentifiableError
 from papa_analysis.inputs import (
     RandomState,
     check_integer,
+    check_numbers,
     check_random_state,
     is_finite_number,
     require_columns,
@@ -195,8 +196,8 @@ def max_se(
     >>> max_se(fk, sk, "firstmax"), max_se(fk, sk, "globalmax"), max_se(fk, sk, "globalSEmax")
     (3, 6, 5)
     """
-    fv = np.asarray(f, dtype=float)
-    sv = np.asarray(se, dtype=float)
+    fv = np.asarray(check_numbers(f, "max_se: f"))
+    sv = np.asarray(check_numbers(se, "max_se: se"))
     if fv.ndim != 1 or fv.size < 1 or fv.shape != sv.shape:
         raise InputError(
             f"max_se: f and se must be 1-D of the same length >= 1, got shapes "

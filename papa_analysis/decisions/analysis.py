@@ -26,7 +26,7 @@ from papa_analysis.decisions.datasets import (
 )
 from papa_analysis.decisions.elimination import eliminate_attributes
 from papa_analysis.errors import InputError
-from papa_analysis.inputs import RandomState
+from papa_analysis.inputs import RandomState, require_instance
 from papa_analysis.model.sequences import PICKUP, decision_kind
 from papa_analysis.paper_results import finding, value
 
@@ -262,6 +262,9 @@ def format_analysis(result: DecisionTreeAnalysis) -> str:
     >>> format_analysis(r).splitlines()[0]
     'pickup decision: 12 rows (paper 2998)'
     """
+    require_instance(
+        result, "format_analysis: result", DecisionTreeAnalysis, "a DecisionTreeAnalysis"
+    )
     paper = paper_tree(result.decision)
     acc = "n/a" if math.isnan(result.accuracy) else f"{100 * result.accuracy:.1f} %"
     lines = [

@@ -247,6 +247,9 @@ def weka_splits(X: Any, y: Any, n_folds: int, random_state: RandomState) -> Weka
     InputError
         As :func:`cross_validate_weka`.
     """
+    if not isinstance(X, pd.DataFrame | np.ndarray) or X.ndim != 2:
+        got = f"shape {X.shape}" if isinstance(X, np.ndarray) else type(X).__name__
+        raise InputError(f"X: expected a DataFrame or a 2-D numpy array of features, got {got}")
     n_rows = len(X)
     check_integer(n_folds, "n_folds")
     if not 2 <= n_folds <= n_rows:
@@ -372,6 +375,7 @@ def cross_validate_weka(
     Raises
     ------
     InputError
+        ``estimator`` lacks ``fit``/``predict``, ``X`` is not a table or 2-D array,
         ``n_folds`` out of range, lengths of ``X`` and ``y`` differ, missing labels, or
         whatever the estimator raises for its input.
 
@@ -391,6 +395,11 @@ def cross_validate_weka(
     >>> result.n_correct, result.n_total, result.folds["n_test"].tolist()
     (39, 40, [8, 8, 8, 8, 8])
     """
+    if not all(callable(getattr(estimator, m, None)) for m in ("fit", "predict")):
+        raise InputError(
+            "estimator: expected a classifier with fit and predict (e.g. C45Classifier()), "
+            f"got {type(estimator).__name__}"
+        )
     splits = weka_splits(X, y, n_folds, random_state)
     predicted = parallel_map(
         partial(fit_fold, estimator=estimator, splits=splits),

@@ -29,7 +29,7 @@ import pandas as pd
 from papa_analysis.errors import InputError
 from papa_analysis.events import with_derived_events
 from papa_analysis.geometry import SIDES, TARGET_COLORS
-from papa_analysis.inputs import is_finite_number, require_columns
+from papa_analysis.inputs import is_finite_number, require_columns, require_dataset
 from papa_analysis.model.sequences import PICKUP, decision_kind
 
 Decision = Literal["pickup", "pass"]
@@ -183,8 +183,8 @@ def pickup_decisions(
     Raises
     ------
     InputError
-        If ``max_lag_s`` is not positive, a table lacks a needed column, or the filters
-        leave no trial.
+        If ``dataset`` is not a Dataset, ``max_lag_s`` is not positive, a table lacks a
+        needed column, or the filters leave no trial.
 
     Examples
     --------
@@ -193,6 +193,7 @@ def pickup_decisions(
     >>> table[["trial", "pickup_side"]].head(2).to_dict("list")
     {'trial': [1, 2], 'pickup_side': ['A', 'B']}
     """
+    require_dataset(dataset, "pickup_decisions: dataset")
     table = _trial_table(dataset, conditions, phases, max_lag_s)
     return table[list(KEY_COLUMNS) + list(PICKUP_LABELS) + list(PICKUP_ATTRIBUTES)].reset_index(
         drop=True
@@ -236,6 +237,7 @@ def pass_decisions(
     >>> table[["trial", "holder_side", "passed"]].head(2).to_dict("list")
     {'trial': [1, 2], 'holder_side': ['A', 'B'], 'passed': [False, False]}
     """
+    require_dataset(dataset, "pass_decisions: dataset")
     table = _trial_table(dataset, conditions, phases, max_lag_s)
     table = table[table["pickup_side"].notna()].copy()
     if table.empty:

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -38,17 +37,6 @@ def key_tuples(table: pd.DataFrame) -> list[tuple]:
         else:
             columns.append([str(v) for v in values])
     return list(zip(*columns, strict=True)) if columns and len(table) else []
-
-
-def require_dataset(dataset: Any, function: str) -> None:
-    """Raise :class:`InputError` unless ``dataset`` looks like a ``papa_analysis.io.Dataset``.
-
-    Duck-typed: ``events`` sits below ``io`` in the package's dependency order.
-    """
-    if not all(hasattr(dataset, a) for a in ("frames", "trials", "geometry", "meta")):
-        raise InputError(
-            f"{function} takes a papa_analysis.io.Dataset, got {type(dataset).__name__}"
-        )
 
 
 @dataclass(frozen=True)

@@ -22,12 +22,11 @@ from papa_analysis.events._tracks import (
     TrialTracks,
     align,
     key_tuples,
-    require_dataset,
     trial_keys,
 )
 from papa_analysis.events.thresholds import EventThresholds
 from papa_analysis.geometry import TaskGeometry
-from papa_analysis.inputs import require_columns
+from papa_analysis.inputs import require_columns, require_dataset
 from papa_analysis.schema import table_schema
 
 HolderSource = Literal["auto", "logged", "derived"]
@@ -91,7 +90,7 @@ def derive_events(
     >>> ev[["pickup_side", "outcome"]].iloc[0].tolist()
     ['A', 'placed']
     """
-    require_dataset(dataset, "derive_events")
+    require_dataset(dataset, "derive_events: dataset")
     return derive_trial_events(
         dataset.frames,
         dataset.trials,

@@ -17,12 +17,12 @@ import numpy as np
 import pandas as pd
 
 from papa_analysis.errors import InputError
-from papa_analysis.events._tracks import key_tuples, require_dataset, trial_keys
+from papa_analysis.events._tracks import key_tuples, trial_keys
 from papa_analysis.events.movements import ONSET_FRACTION, planar_speed, speed_stretch
 from papa_analysis.events.pickups import derive_events
 from papa_analysis.events.thresholds import EventThresholds
 from papa_analysis.geometry import SIDES
-from papa_analysis.inputs import is_finite_number, require_columns
+from papa_analysis.inputs import is_finite_number, require_columns, require_dataset
 
 #: The subtasks, in the order the paper lists them.
 SUBTASKS: tuple[str, ...] = (
@@ -279,7 +279,7 @@ def subtask_segments(
     >>> res.segments["subtask"].value_counts().to_dict()
     {'rest-to-pickup': 12, 'pickup-to-target': 12}
     """
-    require_dataset(dataset, "subtask_segments")
+    require_dataset(dataset, "subtask_segments: dataset")
     if not (is_finite_number(onset_fraction) and 0 < onset_fraction < 1):
         raise InputError(f"onset_fraction must be in (0, 1), got {onset_fraction!r}")
     th = thresholds or EventThresholds.from_geometry(dataset.geometry)

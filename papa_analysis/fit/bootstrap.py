@@ -27,8 +27,20 @@ import pandas as pd
 
 from papa_analysis.errors import InputError, NotIdentifiableError
 from papa_analysis.fit._optimise import maximise
-from papa_analysis.fit.likelihood import Design, Parameterisation, check_identifiable
-from papa_analysis.inputs import RandomState, check_fraction, check_integer
+from papa_analysis.fit.likelihood import (
+    Design,
+    Parameterisation,
+    check_identifiable,
+    require_design,
+    require_theta,
+)
+from papa_analysis.inputs import (
+    RandomState,
+    check_fraction,
+    check_integer,
+    require_columns,
+    require_instance,
+)
 from papa_analysis.model.params import DecisionParams
 from papa_analysis.parallel import parallel_map, spawn_seeds
 
@@ -58,8 +70,10 @@ def resample_units(design: Design, unit: str, rng: np.random.Generator) -> Desig
     Raises
     ------
     InputError
-        For another ``unit``.
+        If ``design`` is not a Design, ``rng`` not a Generator, or for another ``unit``.
     """
+    require_design(design, "resample_units")
+    require_instance(rng, "resample_units: rng", np.random.Generator, "a numpy Generator")
     codes = _unit_codes(design, unit)
     n_units = int(codes.max()) + 1
     rows_of = [np.flatnonzero(codes == u) for u in range(n_units)]
@@ -139,9 +153,12 @@ def bootstrap_estimates(
     Raises
     ------
     InputError
-        If ``n_boot`` is not a positive integer, ``unit`` is unknown, or the design has a
-        single unit (nothing to resample).
+        If ``design`` or ``model`` is of the wrong type, ``theta`` does not hold one value
+        per parameter, ``n_boot`` is not a positive integer, ``unit`` is unknown, or the
+        design has a single unit (nothing to resample).
     """
+    require_design(design, "bootstrap_estimates")
+    theta = require_theta(theta, model, "bootstrap_estimates")
     n_boot = check_integer(n_boot, "bootstrap: n_boot", minimum=1)
     codes = _unit_codes(design, unit)
     if int(codes.max()) + 1 < 2:
@@ -153,7 +170,7 @@ def bootstrap_estimates(
     seeds = spawn_seeds(random_state, int(n_boot))
     size = math.ceil(n_boot / min(MAX_CHUNKS, n_boot))
     chunks = [seeds[i : i + size] for i in range(0, n_boot, size)]
-    items = [(design, model, np.asarray(theta, float), params, unit, chunk) for chunk in chunks]
+    items = [(design, model, theta, params, unit, chunk) for chunk in chunks]
     results = np.vstack(
         parallel_map(
             _chunk, items, jobs=jobs, executor=executor, progress="bootstrap" if progress else None
@@ -190,7 +207,8 @@ def percentile_intervals(replicates: pd.DataFrame, level: float = 0.95) -> pd.Da
     Raises
     ------
     InputError
-        If ``level`` is not in (0, 1).
+        If ``level`` is not in (0, 1), or ``replicates`` is not a table with columns
+        ``parameter`` and ``estimate``.
 
     Examples
     --------
@@ -199,6 +217,7 @@ def percentile_intervals(replicates: pd.DataFrame, level: float = 0.95) -> pd.Da
     [[1.75, 3.25]]
     """
     level = check_fraction(level, "ci_level")
+    require_columns(replicates, "percentile_intervals: replicates", ["parameter", "estimate"])
     rows = []
     for name, part in replicates.groupby("parameter", sort=False):
         values = part["estimate"].to_numpy(dtype=float)

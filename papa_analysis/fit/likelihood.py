@@ -35,7 +35,7 @@ import pandas as pd
 
 from papa_analysis.decisions.model_prediction import holder_reach
 from papa_analysis.errors import InputError, NotIdentifiableError
-from papa_analysis.inputs import require_columns
+from papa_analysis.inputs import check_numbers, require_columns, require_instance
 from papa_analysis.jit import njit_cached
 from papa_analysis.model.params import DecisionParams
 from papa_analysis.model.sequences import PASS, PICKUP, integrate_sequences, sequence_order
@@ -417,7 +417,8 @@ def parameterisation(
     Raises
     ------
     InputError
-        For an unknown ``delta`` or a reference actor not in the data.
+        If ``design`` is not a :class:`Design`, for an unknown ``delta`` or a reference
+        actor not in the data.
 
     Examples
     --------
@@ -427,6 +428,7 @@ def parameterisation(
     >>> parameterisation(pass_design(t)).names
     ('sigma_s', 'delta_s', 'kappa')
     """
+    require_design(design, "parameterisation")
     kappa = ("kappa", True, LOG_KAPPA_BOUNDS)
     if design.decision == "pass":
         spec = [("sigma_s", False, SIGMA_S_BOUNDS), ("delta_s", True, LOG_DELTA_S_BOUNDS), kappa]
@@ -451,6 +453,33 @@ def parameterisation(
     spec += [(f"delta[{actors[j]}]", True, LOG_DELTA_BOUNDS) for j in free]
     reference_delta = float(heights[0]) ** design.height_exponent
     return _build(design.decision, delta, [*spec, kappa], free, ref, reference_delta)
+
+
+def require_design(design: object, function: str) -> Design:
+    """``design`` if it is a :class:`Design`, else :class:`InputError` naming ``function``."""
+    return require_instance(
+        design, f"{function}: design", Design, "a Design (from pickup_design or pass_design)"
+    )
+
+
+def require_theta(theta: object, model: object, function: str, *, many: bool = False) -> np.ndarray:
+    """``theta`` as floats, one value per parameter of ``model`` (per row when ``many``).
+
+    Raises :class:`InputError` unless ``model`` is a :class:`Parameterisation` and
+    ``theta`` a 1-D array (or, with ``many``, a 2-D array of rows) of its ``n_params``
+    numbers.
+    """
+    model = require_instance(
+        model, f"{function}: model", Parameterisation, "a Parameterisation (from parameterisation)"
+    )
+    th = np.asarray(check_numbers(theta, f"{function}: theta"))
+    if th.ndim not in ((1, 2) if many else (1,)) or th.shape[-1] != model.n_params:
+        per = " per row" if many else ""
+        raise InputError(
+            f"{function}: theta must hold {model.n_params} values{per} "
+            f"({', '.join(model.names)}), got shape {th.shape}"
+        )
+    return th
 
 
 def _build(
@@ -519,6 +548,12 @@ def log_likelihood(
     numpy.ndarray
         Scalar array or shape ``(C,)``.
 
+    Raises
+    ------
+    InputError
+        If ``design`` or ``model`` is of the wrong type, or ``theta`` does not hold one
+        value per parameter (per row).
+
     Examples
     --------
     >>> t = pd.DataFrame({"session_id": ["s"], "block": [1], "trial": [1], "passed": [True],
@@ -529,8 +564,9 @@ def log_likelihood(
     >>> bool(log_likelihood(np.array([1.4, np.log(4.0), np.log(5.0)]), m, d) > np.log(0.5))
     True
     """
+    require_design(design, "log_likelihood")
+    th = np.atleast_2d(require_theta(theta, model, "log_likelihood", many=True))
     params = DecisionParams() if params is None else params
-    th = np.atleast_2d(np.asarray(theta, dtype=float))
     x = integrate_sequences(
         model.alpha(th, design), design.start, n_steps=params.n_steps, step=params.step
     )
@@ -575,6 +611,11 @@ def log_likelihood_and_gradient(
         ``ll`` is ``-inf`` (and ``grad`` zero) where the Euler integration diverges, which
         happens for drives of several hundred.
 
+    Raises
+    ------
+    InputError
+        As :func:`log_likelihood`.
+
     Examples
     --------
     >>> t = pd.DataFrame({"session_id": ["s"], "block": [1], "trial": [1], "passed": [True],
@@ -585,8 +626,9 @@ def log_likelihood_and_gradient(
     >>> grad.shape
     (3,)
     """
+    require_design(design, "log_likelihood_and_gradient")
+    th = require_theta(theta, model, "log_likelihood_and_gradient")
     params = DecisionParams() if params is None else params
-    th = np.asarray(theta, dtype=float)
     alpha = model.alpha(th, design)
     x, d_prev, d_alpha = integrate_sequences(
         alpha, design.start, n_steps=params.n_steps, step=params.step, gradient=True
@@ -628,6 +670,8 @@ def check_identifiable(design: Design, group: str = "all") -> list[str]:
 
     Raises
     ------
+    InputError
+        If ``design`` is not a :class:`Design`.
     NotIdentifiableError
         Pick-up: no scored trial with known hand positions, or one actor picked up every
         disc in every session. Pass: no disc was passed, or every disc was.
@@ -645,6 +689,7 @@ def check_identifiable(design: Design, group: str = "all") -> list[str]:
     group 'p': none of its 2 picked-up discs was passed, so nothing shows at which distance the
     holder starts to pass
     """
+    require_design(design, "check_identifiable")
     if design.decision == "pass":
         known = design.scored
         n, k = int(known.sum()), int(design.y[known].sum())

@@ -32,7 +32,13 @@ from papa_analysis.fit.likelihood import (
     pickup_design,
 )
 from papa_analysis.geometry import TARGET_COLORS, TaskGeometry
-from papa_analysis.inputs import RandomState, check_integer, check_random_state
+from papa_analysis.inputs import (
+    RandomState,
+    check_integer,
+    check_random_state,
+    require_columns,
+    require_instance,
+)
 from papa_analysis.model.params import DecisionParams
 from papa_analysis.model.sequences import PICKUP, decision_kind, integrate_sequences
 from papa_analysis.parallel import parallel_map, spawn_seeds
@@ -437,7 +443,8 @@ def parameter_recovery(
     Raises
     ------
     InputError
-        For no truths, an invalid count or a ``by`` other than pooled.
+        For a ``simulate`` that is not callable, no truths (or not a table or sequence of
+        mappings), an invalid count or a ``by`` other than pooled.
 
     Examples
     --------
@@ -447,6 +454,18 @@ def parameter_recovery(
     >>> res.summary["parameter"].tolist()
     ['sigma', 'kappa']
     """
+    if not callable(simulate):
+        raise InputError(
+            "simulate: expected a callable simulate(truth, random_state), e.g. a "
+            f"ModelSimulator, got {type(simulate).__name__}"
+        )
+    if not isinstance(truths, pd.DataFrame) and not (
+        isinstance(truths, Sequence) and all(isinstance(t, Mapping) for t in truths)
+    ):
+        raise InputError(
+            "truths: expected a DataFrame or a sequence of mappings (parameter -> value), "
+            f"got {type(truths).__name__}"
+        )
     truth_table = pd.DataFrame(
         list(truths) if not isinstance(truths, pd.DataFrame) else truths
     ).reset_index(drop=True)
@@ -509,6 +528,19 @@ def parameter_recovery(
     return RecoveryResult(replicates, recovery_summary(replicates), truth_table)
 
 
+#: The columns of :attr:`RecoveryResult.replicates` that :func:`recovery_summary` reads.
+_SUMMARISED_COLUMNS = (
+    "truth_id",
+    "parameter",
+    "true",
+    "estimate",
+    "ci_low",
+    "ci_high",
+    "covered",
+    "at_bound",
+)
+
+
 def recovery_summary(replicates: pd.DataFrame) -> pd.DataFrame:
     """Bias, RMSE and coverage per truth and parameter (see :class:`RecoveryResult`).
 
@@ -522,6 +554,12 @@ def recovery_summary(replicates: pd.DataFrame) -> pd.DataFrame:
     pandas.DataFrame
         :attr:`RecoveryResult.summary`.
 
+    Raises
+    ------
+    InputError
+        If ``replicates`` is not a table with the columns of
+        :attr:`RecoveryResult.replicates` used here.
+
     Examples
     --------
     >>> r = pd.DataFrame({"truth_id": [0, 0], "parameter": ["s", "s"], "true": [2.0, 2.0],
@@ -530,6 +568,7 @@ def recovery_summary(replicates: pd.DataFrame) -> pd.DataFrame:
     >>> recovery_summary(r)[["median", "coverage"]].round(2).values.tolist()
     [[2.1, 0.5]]
     """
+    require_columns(replicates, "recovery_summary: replicates", _SUMMARISED_COLUMNS)
     out = []
     for (tid, name), part in replicates.groupby(["truth_id", "parameter"], sort=False):
         ok = part[np.isfinite(part["estimate"].to_numpy(dtype=float))]
@@ -579,7 +618,7 @@ def plot_recovery(result: RecoveryResult, parameter: str = "sigma", *, ax: Any =
     Raises
     ------
     InputError
-        If the result has no replicate of ``parameter``.
+        If ``result`` is not a RecoveryResult or has no replicate of ``parameter``.
 
     Examples
     --------
@@ -588,6 +627,7 @@ def plot_recovery(result: RecoveryResult, parameter: str = "sigma", *, ax: Any =
     >>> plot_recovery(r, "s").data["estimate"].tolist()
     [1.1]
     """
+    require_instance(result, "plot_recovery: result", RecoveryResult, "a RecoveryResult")
     part = result.replicates[result.replicates["parameter"] == parameter]
     if part.empty:
         raise InputError(

@@ -14,7 +14,7 @@ from matplotlib.patches import Circle, Rectangle
 from papa_analysis.errors import InputError
 from papa_analysis.geometry import SIDES, TaskGeometry
 from papa_analysis.heatmaps.histogram import Histogram2D
-from papa_analysis.inputs import check_integer
+from papa_analysis.inputs import check_integer, require_instance
 from papa_analysis.plotting import Plot, axes_or_new
 
 if TYPE_CHECKING:
@@ -111,8 +111,8 @@ def plot_heatmap(
     Raises
     ------
     InputError
-        If ``hist`` is not a Histogram2D, ``n_colors`` is not a positive integer or ``cmap``
-        is unknown.
+        If ``hist`` is not a Histogram2D, ``geometry`` neither None nor a TaskGeometry,
+        ``n_colors`` is not a positive integer or ``cmap`` is unknown.
 
     Examples
     --------
@@ -127,7 +127,7 @@ def plot_heatmap(
     check_integer(n_colors, "n_colors", minimum=1)
     if cmap not in colormaps:
         raise InputError(f"cmap: unknown matplotlib colour map {cmap!r}")
-    geometry = geometry or TaskGeometry()
+    geometry = _geometry(geometry, "plot_heatmap")
     ax = axes_or_new(ax, (8, 8 * geometry.table_width_m / geometry.table_length_m))
     values = hist.counts.T.astype(np.float64)
     top = max(float(values.max()), 1.0)
@@ -204,6 +204,11 @@ def draw_layout(
     Layout
         The axes, a table of the shapes drawn, and their patches.
 
+    Raises
+    ------
+    InputError
+        If ``geometry`` is neither None nor a TaskGeometry.
+
     Examples
     --------
     >>> import matplotlib
@@ -212,7 +217,7 @@ def draw_layout(
     >>> drawn.data["shape"].value_counts().to_dict()
     {'target': 5, 'rest': 2, 'table': 1}
     """
-    geometry = geometry or TaskGeometry()
+    geometry = _geometry(geometry, "draw_layout")
     ax = axes_or_new(ax, (8, 8 * geometry.table_width_m / geometry.table_length_m))
     outline = Rectangle(
         (0.0, 0.0), geometry.table_length_m, geometry.table_width_m, fill=False, ec="black", lw=1.5
@@ -242,6 +247,12 @@ def draw_layout(
     shapes += [("rest", side, *geometry.rest(side), geometry.hand_radius_m) for side in SIDES]
     data = pd.DataFrame(shapes, columns=["shape", "name", "x", "y", "size"])
     return Layout(ax, data, outline, targets, rests)
+
+
+def _geometry(geometry: object, function: str) -> TaskGeometry:
+    """``geometry``, the default layout for None, else InputError naming ``function``."""
+    geometry = TaskGeometry() if geometry is None else geometry
+    return require_instance(geometry, f"{function}: geometry", TaskGeometry, "a TaskGeometry")
 
 
 def _colorbar(ax: Axes, mesh: QuadMesh) -> Colorbar:

@@ -16,7 +16,7 @@ from papa_analysis.heatmaps.histogram import (
     grid_edges,
     position_rows,
 )
-from papa_analysis.inputs import require_columns
+from papa_analysis.inputs import require_columns, require_dataset
 from papa_analysis.io.dataset import Dataset
 
 LEVELS: tuple[str, ...] = ("pair", "actor")
@@ -229,6 +229,7 @@ def dataset_signatures(
     >>> dataset_signatures(ds, level="actor").index["agent_group"].tolist()
     ['human in HAI', 'agent in HAI']
     """
+    require_dataset(dataset, "dataset_signatures: dataset")
     return signatures(
         dataset.frames,
         dataset.blocks,

@@ -30,7 +30,7 @@ from scipy.signal import savgol_filter
 
 from papa_analysis.differentiate import central_difference
 from papa_analysis.errors import InputError
-from papa_analysis.inputs import is_finite_number, is_integer
+from papa_analysis.inputs import check_numbers, is_finite_number, is_integer
 
 #: Smoothing specification: ``None`` or ``("savgol", window_s, polyorder)``.
 Smooth = tuple[str, float, int] | None
@@ -68,8 +68,8 @@ def speed(t: npt.ArrayLike, xyz: npt.ArrayLike, *, smooth: Smooth = None) -> np.
     >>> speed(t, np.column_stack([2 * t, np.zeros(4)])).round(12).tolist()
     [2.0, 2.0, 2.0, 2.0]
     """
-    tv = np.asarray(t, dtype=float)
-    fv = np.asarray(xyz, dtype=float)
+    tv = np.asarray(check_numbers(t, "speed: t"))
+    fv = np.asarray(check_numbers(xyz, "speed: xyz"))
     if fv.ndim == 1:
         fv = fv[:, None]
     if tv.ndim != 1 or fv.ndim != 2 or len(fv) != len(tv):

@@ -17,7 +17,7 @@ from numba.extending import register_jitable
 from numpy.typing import ArrayLike
 
 from papa_analysis.errors import InputError
-from papa_analysis.inputs import is_integer, require_columns
+from papa_analysis.inputs import check_numbers, is_integer, require_columns
 
 #: The saddle-node value of ``|alpha|``: ``2 / (3 sqrt 3)``.
 CRITICAL_ALPHA: float = 2.0 / (3.0 * math.sqrt(3.0))
@@ -91,11 +91,8 @@ def integrate_decision(
         raise InputError(f"integrate_decision: n_steps must be an integer >= 0, got {n_steps!r}")
     if not (math.isfinite(step) and step > 0):
         raise InputError(f"integrate_decision: step must be > 0, got {step!r}")
-    x = np.asarray(x0, dtype=float)
-    a = np.asarray(alpha, dtype=float)
-    for name, arr in (("x0", x), ("alpha", a)):
-        if not np.all(np.isfinite(arr)):
-            raise InputError(f"integrate_decision: {name} must be finite, got {arr!r}")
+    x = np.asarray(check_numbers(x0, "integrate_decision: x0", finite=True))
+    a = np.asarray(check_numbers(alpha, "integrate_decision: alpha", finite=True))
     x, a = np.broadcast_arrays(x, a)
     return np.asarray(euler_decision(x.astype(float), a, int(n_steps), float(step)))
 
@@ -118,6 +115,8 @@ def potential(x: ArrayLike, alpha: ArrayLike) -> ArrayLike:
     >>> potential(1.0, 0.0)
     -0.25
     """
+    x = check_numbers(x, "potential: x")
+    alpha = check_numbers(alpha, "potential: alpha")
     return alpha * x - x * x / 2.0 + x**4 / 4.0
 
 
@@ -149,9 +148,7 @@ def fixed_points(alpha: ArrayLike) -> pd.DataFrame:
     >>> fixed_points(0.5)["stable"].tolist()
     [True]
     """
-    alphas = np.atleast_1d(np.asarray(alpha, dtype=float))
-    if not np.all(np.isfinite(alphas)):
-        raise InputError(f"fixed_points: alpha must be finite, got {alphas!r}")
+    alphas = np.atleast_1d(check_numbers(alpha, "fixed_points: alpha", finite=True))
     rows = []
     for a in alphas:
         for x in _real_roots(float(a)):
@@ -218,9 +215,7 @@ def hysteresis_sweep(
     >>> switch_points(sweep)["alpha"].round(3).tolist()  # just past +-0.385 each way
     [0.4, -0.4]
     """
-    a = np.asarray(alphas, dtype=float).ravel()
-    if a.size == 0 or not np.all(np.isfinite(a)):
-        raise InputError(f"hysteresis_sweep: alphas must be a non-empty finite array, got {a!r}")
+    a = np.ravel(check_numbers(alphas, "hysteresis_sweep: alphas", finite=True))
     if not is_integer(updates_per_alpha) or updates_per_alpha < 1:
         raise InputError(
             "hysteresis_sweep: updates_per_alpha must be an integer >= 1, "

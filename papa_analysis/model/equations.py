@@ -3,9 +3,11 @@
 Every function works elementwise on numpy arrays (broadcasting) and on plain floats, and is
 written so that :mod:`numba` compiles it unchanged (``register_jitable``: a plain Python
 function when called from Python, inlined when called from compiled code), so the
-simulator's per-frame loop calls these very functions. They do no input checking (they sit
-on the hot path); the parameter dataclasses of :mod:`papa_analysis.model.params` validate
-the gains.
+simulator's per-frame loop calls these very functions. Called from Python, each checks that
+its arguments are numbers (:func:`papa_analysis.inputs.check_numbers`) and raises
+:class:`~papa_analysis.errors.InputError` naming the one that is not; compiled, the check
+is compiled away (:func:`papa_analysis.jit.python_only`), so the hot path pays nothing.
+The parameter dataclasses of :mod:`papa_analysis.model.params` validate the gains.
 
 Sign conventions (design notes, section 5): a decision variable ``x > 0`` means *act*
 (pick up, pass). The decision rate ``x' = -alpha + x - x^3`` is the negative gradient of
@@ -26,6 +28,12 @@ import numpy as np
 from numba.extending import register_jitable
 from numpy.typing import ArrayLike
 
+from papa_analysis.inputs import check_numbers
+from papa_analysis.jit import python_only
+
+#: The equations' argument check: runs when called from Python, vanishes when compiled.
+check_argument = python_only(check_numbers)
+
 
 @register_jitable
 def wrap_angle(angle: ArrayLike) -> ArrayLike:
@@ -41,11 +49,18 @@ def wrap_angle(angle: ArrayLike) -> ArrayLike:
     float or array
         The equivalent angle(s) in ``[-pi, pi)``.
 
+    Raises
+    ------
+    InputError
+        When called from Python with an argument that is not a number or an array of
+        numbers.
+
     Examples
     --------
     >>> round(float(wrap_angle(3 * np.pi / 2)), 6)
     -1.570796
     """
+    angle = check_argument(angle, "wrap_angle: angle")
     return (angle + np.pi) % (2.0 * np.pi) - np.pi
 
 
@@ -81,11 +96,25 @@ def heading_acceleration(
     float or array
         ``phi''`` in rad/s^2.
 
+    Raises
+    ------
+    InputError
+        When called from Python with an argument that is not a number or an array of
+        numbers.
+
     Examples
     --------
     >>> round(float(heading_acceleration(0.5, 0.0, 0.0, 0.0, 3.25, 7.5, 0.4, 0.4)), 6)
     -5.25
     """
+    phi = check_argument(phi, "heading_acceleration: phi")
+    dphi = check_argument(dphi, "heading_acceleration: dphi")
+    theta_g = check_argument(theta_g, "heading_acceleration: theta_g")
+    d_g = check_argument(d_g, "heading_acceleration: d_g")
+    b_g = check_argument(b_g, "heading_acceleration: b_g")
+    k_g = check_argument(k_g, "heading_acceleration: k_g")
+    c1 = check_argument(c1, "heading_acceleration: c1")
+    c2 = check_argument(c2, "heading_acceleration: c2")
     return -b_g * dphi - k_g * wrap_angle(phi - theta_g) * (np.exp(-c1 * d_g) + c2)
 
 
@@ -113,11 +142,23 @@ def speed_acceleration(
     float or array
         ``v''`` in m/s^3.
 
+    Raises
+    ------
+    InputError
+        When called from Python with an argument that is not a number or an array of
+        numbers.
+
     Examples
     --------
     >>> round(float(speed_acceleration(0.0, 0.0, 1.0, 3.0, 10.0, 40.0)), 6)
     75.854467
     """
+    v = check_argument(v, "speed_acceleration: v")
+    dv = check_argument(dv, "speed_acceleration: dv")
+    d_g = check_argument(d_g, "speed_acceleration: d_g")
+    v_max = check_argument(v_max, "speed_acceleration: v_max")
+    b_v = check_argument(b_v, "speed_acceleration: b_v")
+    k_v = check_argument(k_v, "speed_acceleration: k_v")
     return -b_v * dv - k_v * (v - v_max * (1.0 - np.exp(-d_g)))
 
 
@@ -137,11 +178,19 @@ def decision_rate(x: ArrayLike, alpha: ArrayLike) -> ArrayLike:
     float or array
         ``x'``.
 
+    Raises
+    ------
+    InputError
+        When called from Python with an argument that is not a number or an array of
+        numbers.
+
     Examples
     --------
     >>> decision_rate(0.5, 0.1)
     0.275
     """
+    x = check_argument(x, "decision_rate: x")
+    alpha = check_argument(alpha, "decision_rate: alpha")
     return -alpha + x - x * x * x
 
 
@@ -168,11 +217,21 @@ def pass_drive(
     float or array
         ``alpha_s``.
 
+    Raises
+    ------
+    InputError
+        When called from Python with an argument that is not a number or an array of
+        numbers.
+
     Examples
     --------
     >>> round(float(pass_drive(0.9, 0.6, 1.4, 4.0)), 6)
     -0.4
     """
+    d_gs = check_argument(d_gs, "pass_drive: d_gs")
+    reach = check_argument(reach, "pass_drive: reach")
+    sigma_s = check_argument(sigma_s, "pass_drive: sigma_s")
+    delta_s = check_argument(delta_s, "pass_drive: delta_s")
     return (sigma_s - d_gs / reach) * delta_s
 
 
@@ -208,9 +267,22 @@ def pickup_drive(
     float or array
         ``alpha_p,i``.
 
+    Raises
+    ------
+    InputError
+        When called from Python with an argument that is not a number or an array of
+        numbers.
+
     Examples
     --------
     >>> round(float(pickup_drive(0.3, 0.6, 1.0, 0.6, 0.6, 1.0, 2.8)), 6)
     -1.4
     """
+    d_i = check_argument(d_i, "pickup_drive: d_i")
+    reach_i = check_argument(reach_i, "pickup_drive: reach_i")
+    delta_i = check_argument(delta_i, "pickup_drive: delta_i")
+    d_c = check_argument(d_c, "pickup_drive: d_c")
+    reach_c = check_argument(reach_c, "pickup_drive: reach_c")
+    delta_c = check_argument(delta_c, "pickup_drive: delta_c")
+    sigma = check_argument(sigma, "pickup_drive: sigma")
     return sigma * ((d_i / reach_i) * delta_i - (d_c / reach_c) * delta_c)

@@ -8,14 +8,20 @@ a game-engine update applies them; the speed is a magnitude, so it is kept non-n
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 import pandas as pd
 from numba.extending import register_jitable
 
 from papa_analysis.errors import InputError
+from papa_analysis.inputs import check_number, check_positive, require_instance
+from papa_analysis.jit import python_only
 from papa_analysis.model.equations import heading_acceleration, speed_acceleration
 from papa_analysis.model.params import MovementParams
+
+#: :func:`movement_step`'s argument check: runs when called from Python, not when compiled.
+check_scalar = python_only(check_number)
 
 
 @register_jitable
@@ -39,7 +45,8 @@ def movement_step(
 ) -> tuple[float, float, float, float, float, float]:
     """Advance the hand by one Euler step of ``dt`` towards the goal ``(gx, gy)``.
 
-    Scalar function (the simulator compiles it with numba).
+    Scalar function (the simulator compiles it with numba; its argument checks run only
+    when it is called from Python, see :func:`papa_analysis.jit.python_only`).
 
     Parameters
     ----------
@@ -61,12 +68,33 @@ def movement_step(
     tuple of float
         ``(px, py, phi, dphi, v, dv)`` after the step.
 
+    Raises
+    ------
+    InputError
+        When called from Python with an argument that is not a finite number.
+
     Examples
     --------
     >>> s = movement_step(0, 0, 0, 0, 0, 0, 1, 0, 0.0125, 3, 40, 10, 7.5, 3.25, 0.4, 0.4)
     >>> round(float(s[5]), 4)  # the speed's rate after one step
     0.9482
     """
+    px = check_scalar(px, "movement_step: px")
+    py = check_scalar(py, "movement_step: py")
+    phi = check_scalar(phi, "movement_step: phi")
+    dphi = check_scalar(dphi, "movement_step: dphi")
+    v = check_scalar(v, "movement_step: v")
+    dv = check_scalar(dv, "movement_step: dv")
+    gx = check_scalar(gx, "movement_step: gx")
+    gy = check_scalar(gy, "movement_step: gy")
+    dt = check_scalar(dt, "movement_step: dt")
+    v_max = check_scalar(v_max, "movement_step: v_max")
+    k_v = check_scalar(k_v, "movement_step: k_v")
+    b_v = check_scalar(b_v, "movement_step: b_v")
+    k_g = check_scalar(k_g, "movement_step: k_g")
+    b_g = check_scalar(b_g, "movement_step: b_g")
+    c1 = check_scalar(c1, "movement_step: c1")
+    c2 = check_scalar(c2, "movement_step: c2")
     ex = gx - px
     ey = gy - py
     d_g = math.hypot(ex, ey)
@@ -113,7 +141,9 @@ def simulate_reach(
     Raises
     ------
     InputError
-        If ``rate_hz`` or ``max_time_s`` is not positive, or the goal is not reached in time.
+        If ``start`` or ``goal`` is not a pair of finite numbers, ``params`` not a
+        MovementParams, ``rate_hz`` or ``max_time_s`` not positive, or the goal is not
+        reached in time.
 
     Examples
     --------
@@ -121,14 +151,13 @@ def simulate_reach(
     >>> bool(1.0 < r["speed"].max() < 1.5)
     True
     """
+    px, py = _point(start, "start")
+    gx, gy = _point(goal, "goal")
     params = MovementParams() if params is None else params
-    if not (math.isfinite(rate_hz) and rate_hz > 0):
-        raise InputError(f"simulate_reach: rate_hz must be > 0, got {rate_hz!r}")
-    if not (math.isfinite(max_time_s) and max_time_s > 0):
-        raise InputError(f"simulate_reach: max_time_s must be > 0, got {max_time_s!r}")
+    require_instance(params, "simulate_reach: params", MovementParams, "a MovementParams")
+    rate_hz = check_positive(rate_hz, "simulate_reach: rate_hz")
+    max_time_s = check_positive(max_time_s, "simulate_reach: max_time_s")
     dt = 1.0 / rate_hz
-    px, py = float(start[0]), float(start[1])
-    gx, gy = float(goal[0]), float(goal[1])
     phi, dphi, v, dv = math.atan2(gy - py, gx - px), 0.0, 0.0, 0.0
     rows = [(0.0, px, py, v, math.hypot(gx - px, gy - py))]
     n_max = int(max_time_s * rate_hz)
@@ -159,4 +188,14 @@ def simulate_reach(
     raise InputError(
         f"simulate_reach: the goal {goal} was not reached from {start} within {max_time_s} s "
         f"(closest {np.min([r[4] for r in rows]):.3f} m)"
+    )
+
+
+def _point(value: object, name: str) -> tuple[float, float]:
+    """``value`` as a point ``(x, y)`` of finite floats, else InputError."""
+    if isinstance(value, str) or not isinstance(value, Sequence | np.ndarray) or len(value) != 2:
+        raise InputError(f"simulate_reach: {name} must be a pair (x, y) in metres, got {value!r}")
+    x, y = value
+    return check_number(x, f"simulate_reach: {name} x"), check_number(
+        y, f"simulate_reach: {name} y"
     )

@@ -24,8 +24,10 @@ import pandas as pd
 from tqdm.auto import tqdm
 
 from papa_analysis import __version__
-from papa_analysis.errors import PapaError
+from papa_analysis.errors import InputError, PapaError
+from papa_analysis.inputs import require_instance
 from papa_analysis.io.dataset import Dataset
+from papa_analysis.io.paths import as_path
 from papa_analysis.report.document import Comparison, Missing, Section, Table, Text
 from papa_analysis.report.render import FIGURE_STYLE, write_outputs
 
@@ -100,9 +102,22 @@ def build_report(
     Returns
     -------
     ReportResult
+
+    Raises
+    ------
+    InputError
+        If ``dataset`` is not a Dataset, ``out`` not a path or ``stages`` not a sequence of
+        Stage.
     """
+    require_instance(dataset, "build_report: dataset", Dataset, "a Dataset (from load_dataset)")
+    out = as_path(out, "report folder")
+    if isinstance(stages, str) or not (
+        isinstance(stages, Sequence) and all(isinstance(s, Stage) for s in stages)
+    ):
+        raise InputError(
+            f"build_report: stages: expected a sequence of Stage, got {type(stages).__name__}"
+        )
     ctx = context or Context()
-    out = Path(out)
     # Figures drawn by every stage, and their rendering, share the report's text sizes.
     with plt.rc_context(FIGURE_STYLE):
         sections, caught, timings = _run_stages(dataset, stages, ctx, progress)
@@ -156,9 +171,14 @@ def _run_stages(
 
 
 def dataset_hash(path: str | Path) -> str:
-    """SHA-256 over every file of a dataset folder (names and contents, in sorted order)."""
+    """SHA-256 over every file of a dataset folder (names and contents, in sorted order).
+
+    Raises :class:`InputError` unless ``path`` names an existing folder.
+    """
+    root = as_path(path, "dataset folder")
+    if not root.is_dir():
+        raise InputError(f"dataset_hash: {str(root)!r} is not a folder")
     digest = hashlib.sha256()
-    root = Path(path)
     for file in sorted(p for p in root.rglob("*") if p.is_file()):
         digest.update(str(file.relative_to(root)).encode())
         digest.update(file.read_bytes())

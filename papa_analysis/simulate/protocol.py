@@ -16,8 +16,8 @@ import numpy as np
 import pandas as pd
 
 from papa_analysis.errors import InputError
-from papa_analysis.geometry import TARGET_COLORS, TaskGeometry
-from papa_analysis.inputs import is_finite_number, is_integer
+from papa_analysis.geometry import SIDES, TARGET_COLORS, TaskGeometry
+from papa_analysis.inputs import is_finite_number, is_integer, require_instance
 
 SOURCES: dict[str, str] = {
     "n_blocks": "paper, section 2.1.4: two experimental blocks",
@@ -317,6 +317,11 @@ def pass_points(geometry: TaskGeometry, receiver: str, protocol: Protocol) -> np
     numpy.ndarray
         Shape ``(n * n, 2)``: the points' ``(x, y)`` in metres.
 
+    Raises
+    ------
+    InputError
+        For a ``geometry`` or ``protocol`` of the wrong type, or an unknown ``receiver``.
+
     Examples
     --------
     >>> pts = pass_points(TaskGeometry(), "B", Protocol())
@@ -325,6 +330,10 @@ def pass_points(geometry: TaskGeometry, receiver: str, protocol: Protocol) -> np
     >>> bool(pts[:, 1].max() < TaskGeometry().rest_B_m[1])  # on the passer's side of B's hand
     True
     """
+    require_instance(geometry, "pass_points: geometry", TaskGeometry, "a TaskGeometry")
+    if receiver not in SIDES:
+        raise InputError(f"pass_points: receiver: expected one of {list(SIDES)}, got {receiver!r}")
+    require_instance(protocol, "pass_points: protocol", Protocol, "a Protocol")
     rx, ry = geometry.rest(receiver)
     toward_passer = -1.0 if receiver == "B" else 1.0
     gap_x, gap_y = protocol.pass_region_gap_m

@@ -19,7 +19,14 @@ import pandas as pd
 from papa_analysis import __version__
 from papa_analysis.errors import InputError
 from papa_analysis.geometry import SIDES, TARGET_COLORS, TaskGeometry
-from papa_analysis.inputs import RandomState, is_finite_number, is_integer, seed_sequence
+from papa_analysis.inputs import (
+    RandomState,
+    is_finite_number,
+    is_integer,
+    require_columns,
+    require_instance,
+    seed_sequence,
+)
 from papa_analysis.io.dataset import Dataset, DatasetMeta
 from papa_analysis.parallel import parallel_map, spawn_seeds
 from papa_analysis.simulate import kernel as K
@@ -349,7 +356,17 @@ def simulate_block(
     tuple
         The kernel's trial records ``(n_trials, N_RECORD)`` and the block's frame columns
         (:func:`papa_analysis.simulate.tables.frames_arrays`).
+
+    Raises
+    ------
+    InputError
+        If an argument is of the wrong type or ``schedule`` lacks a column.
     """
+    for side, actor in (("actor_a", actor_a), ("actor_b", actor_b)):
+        require_instance(actor, f"simulate_block: {side}", ActorParams, "an ActorParams")
+    require_columns(schedule, "simulate_block: schedule", ["color", "disc_x", "disc_y", "iti_s"])
+    require_instance(config, "simulate_block: config", StudyConfig, "a StudyConfig")
+    require_instance(rng, "simulate_block: rng", np.random.Generator, "a numpy Generator")
     g, p = config.geometry, config.protocol
     prm = np.vstack([K.actor_vector(actor_a, g.rest("A")), K.actor_vector(actor_b, g.rest("B"))])
     targets = np.array([g.target(c) for c in TARGET_COLORS], dtype=float)

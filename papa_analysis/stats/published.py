@@ -35,6 +35,7 @@ import pandas as pd
 from scipy import stats
 
 from papa_analysis.errors import InputError
+from papa_analysis.inputs import require_columns
 from papa_analysis.paper_results import load_published
 from papa_analysis.stats.anova import anova_from_summary, tukey_from_summary
 from papa_analysis.stats.bayes import bayes_anova_from_summary
@@ -551,12 +552,18 @@ def format_check(table: pd.DataFrame, results: dict[str, Any] | None = None) -> 
     str
         A plain-text report ending with a newline.
 
+    Raises
+    ------
+    InputError
+        If ``table`` is not a table with the columns of :func:`check_published`.
+
     Examples
     --------
     >>> text = format_check(check_published())
     >>> "Disagreements" in text
     True
     """
+    require_columns(table, "format_check: table", CHECK_COLUMNS)
     results = load_published() if results is None else results
     shown = table.assign(
         no=range(1, len(table) + 1),

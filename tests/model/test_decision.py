@@ -130,8 +130,10 @@ def test_integrate_decision_rejects_non_finite_input():
 
 
 def test_bad_sweeps_and_tables():
-    with pytest.raises(InputError, match="non-empty finite array"):
+    with pytest.raises(InputError, match="alphas: expected a real number or a non-empty array"):
         hysteresis_sweep([])
+    with pytest.raises(InputError, match="alphas must be finite"):
+        hysteresis_sweep([0.1, np.nan])
     with pytest.raises(InputError, match="updates_per_alpha must be an integer >= 1"):
         hysteresis_sweep([0.1], updates_per_alpha=0)
     with pytest.raises(InputError, match="x0 must be finite"):

@@ -38,9 +38,13 @@ def test_peak_speed_grows_with_distance():
 
 
 def test_reach_bad_arguments():
-    with pytest.raises(InputError, match="rate_hz must be > 0"):
+    with pytest.raises(InputError, match="rate_hz must be a finite number > 0"):
         simulate_reach(REST_A, DISC, rate_hz=0)
-    with pytest.raises(InputError, match="max_time_s must be > 0"):
+    with pytest.raises(InputError, match="max_time_s must be a finite number > 0"):
         simulate_reach(REST_A, DISC, max_time_s=-1)
+    with pytest.raises(InputError, match=r"start must be a pair \(x, y\)"):
+        simulate_reach((0.1, 0.2, 0.3), DISC)
+    with pytest.raises(InputError, match="goal y must be a finite number"):
+        simulate_reach(REST_A, (0.1, None))
     with pytest.raises(InputError, match="was not reached"):
         simulate_reach(REST_A, DISC, max_time_s=0.2)
