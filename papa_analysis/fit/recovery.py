@@ -396,6 +396,27 @@ def _replicate(
     return rows
 
 
+#: The columns of :attr:`RecoveryResult.replicates`, in order.
+_REPLICATE_COLUMNS = (
+    "truth_id",
+    "replicate",
+    "parameter",
+    "true",
+    "estimate",
+    "ci_low",
+    "ci_high",
+    "covered",
+    "at_bound",
+    "identifiable",
+    "n_warnings",
+    "error",
+)
+#: Those :func:`recovery_summary` reads.
+_SUMMARISED_COLUMNS = tuple(
+    c for c in _REPLICATE_COLUMNS if c not in ("replicate", "identifiable", "n_warnings", "error")
+)
+
+
 def parameter_recovery(
     simulate: Callable[[Mapping[str, float], Any], Any],
     truths: pd.DataFrame | Sequence[Mapping[str, float]],
@@ -507,38 +528,9 @@ def parameter_recovery(
         )
         for row in part
     ]
-    replicates = pd.DataFrame(
-        rows,
-        columns=[
-            "truth_id",
-            "replicate",
-            "parameter",
-            "true",
-            "estimate",
-            "ci_low",
-            "ci_high",
-            "covered",
-            "at_bound",
-            "identifiable",
-            "n_warnings",
-            "error",
-        ],
-    )
+    replicates = pd.DataFrame(rows, columns=list(_REPLICATE_COLUMNS))
     truth_table.insert(0, "truth_id", np.arange(len(truth_table)))
     return RecoveryResult(replicates, recovery_summary(replicates), truth_table)
-
-
-#: The columns of :attr:`RecoveryResult.replicates` that :func:`recovery_summary` reads.
-_SUMMARISED_COLUMNS = (
-    "truth_id",
-    "parameter",
-    "true",
-    "estimate",
-    "ci_low",
-    "ci_high",
-    "covered",
-    "at_bound",
-)
 
 
 def recovery_summary(replicates: pd.DataFrame) -> pd.DataFrame:
