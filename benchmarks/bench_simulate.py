@@ -3,7 +3,9 @@
 Prints (1) agent-updates per second per core of the compiled per-update step
 (``papa_analysis.simulate.kernel.agent_update``: one actor's decision, 100 Euler steps, and
 its movement step) next to the same step run as plain Python (the identical code with
-``NUMBA_DISABLE_JIT=1``, in a subprocess of this run), and (2) the wall time of the default
+``NUMBA_DISABLE_JIT=1``, in a subprocess of this run; there the model's equations also run
+their argument checks, which compiled code drops, see ``papa_analysis.jit.python_only``),
+and (2) the wall time of the default
 study (30 sessions x 2 blocks x 150 trials) on 2 worker processes after compilation.
 
 Targets (issue 3): >= 1,000,000 agent-updates/s/core; default study <= 10 s on 2 cores.
