@@ -32,7 +32,13 @@ from papa_analysis.fit.likelihood import (
     pickup_design,
 )
 from papa_analysis.geometry import TARGET_COLORS, TaskGeometry
-from papa_analysis.inputs import RandomState, check_integer, check_random_state
+from papa_analysis.inputs import (
+    RandomState,
+    check_integer,
+    check_random_state,
+    require_columns,
+    require_instance,
+)
 from papa_analysis.model.params import DecisionParams
 from papa_analysis.model.sequences import PICKUP, decision_kind, integrate_sequences
 from papa_analysis.parallel import parallel_map, spawn_seeds
@@ -390,6 +396,27 @@ def _replicate(
     return rows
 
 
+#: The columns of :attr:`RecoveryResult.replicates`, in order.
+_REPLICATE_COLUMNS = (
+    "truth_id",
+    "replicate",
+    "parameter",
+    "true",
+    "estimate",
+    "ci_low",
+    "ci_high",
+    "covered",
+    "at_bound",
+    "identifiable",
+    "n_warnings",
+    "error",
+)
+#: Those :func:`recovery_summary` reads.
+_SUMMARISED_COLUMNS = tuple(
+    c for c in _REPLICATE_COLUMNS if c not in ("replicate", "identifiable", "n_warnings", "error")
+)
+
+
 def parameter_recovery(
     simulate: Callable[[Mapping[str, float], Any], Any],
     truths: pd.DataFrame | Sequence[Mapping[str, float]],
@@ -437,7 +464,8 @@ def parameter_recovery(
     Raises
     ------
     InputError
-        For no truths, an invalid count or a ``by`` other than pooled.
+        For a ``simulate`` that is not callable, no truths (or not a table or sequence of
+        mappings), an invalid count or a ``by`` other than pooled.
 
     Examples
     --------
@@ -447,6 +475,18 @@ def parameter_recovery(
     >>> res.summary["parameter"].tolist()
     ['sigma', 'kappa']
     """
+    if not callable(simulate):
+        raise InputError(
+            "simulate: expected a callable simulate(truth, random_state), e.g. a "
+            f"ModelSimulator, got {type(simulate).__name__}"
+        )
+    if not isinstance(truths, pd.DataFrame) and not (
+        isinstance(truths, Sequence) and all(isinstance(t, Mapping) for t in truths)
+    ):
+        raise InputError(
+            "truths: expected a DataFrame or a sequence of mappings (parameter -> value), "
+            f"got {type(truths).__name__}"
+        )
     truth_table = pd.DataFrame(
         list(truths) if not isinstance(truths, pd.DataFrame) else truths
     ).reset_index(drop=True)
@@ -488,23 +528,7 @@ def parameter_recovery(
         )
         for row in part
     ]
-    replicates = pd.DataFrame(
-        rows,
-        columns=[
-            "truth_id",
-            "replicate",
-            "parameter",
-            "true",
-            "estimate",
-            "ci_low",
-            "ci_high",
-            "covered",
-            "at_bound",
-            "identifiable",
-            "n_warnings",
-            "error",
-        ],
-    )
+    replicates = pd.DataFrame(rows, columns=list(_REPLICATE_COLUMNS))
     truth_table.insert(0, "truth_id", np.arange(len(truth_table)))
     return RecoveryResult(replicates, recovery_summary(replicates), truth_table)
 
@@ -522,6 +546,12 @@ def recovery_summary(replicates: pd.DataFrame) -> pd.DataFrame:
     pandas.DataFrame
         :attr:`RecoveryResult.summary`.
 
+    Raises
+    ------
+    InputError
+        If ``replicates`` is not a table with the columns of
+        :attr:`RecoveryResult.replicates` used here.
+
     Examples
     --------
     >>> r = pd.DataFrame({"truth_id": [0, 0], "parameter": ["s", "s"], "true": [2.0, 2.0],
@@ -530,6 +560,7 @@ def recovery_summary(replicates: pd.DataFrame) -> pd.DataFrame:
     >>> recovery_summary(r)[["median", "coverage"]].round(2).values.tolist()
     [[2.1, 0.5]]
     """
+    require_columns(replicates, "recovery_summary: replicates", _SUMMARISED_COLUMNS)
     out = []
     for (tid, name), part in replicates.groupby(["truth_id", "parameter"], sort=False):
         ok = part[np.isfinite(part["estimate"].to_numpy(dtype=float))]
@@ -579,7 +610,7 @@ def plot_recovery(result: RecoveryResult, parameter: str = "sigma", *, ax: Any =
     Raises
     ------
     InputError
-        If the result has no replicate of ``parameter``.
+        If ``result`` is not a RecoveryResult or has no replicate of ``parameter``.
 
     Examples
     --------
@@ -588,6 +619,7 @@ def plot_recovery(result: RecoveryResult, parameter: str = "sigma", *, ax: Any =
     >>> plot_recovery(r, "s").data["estimate"].tolist()
     [1.1]
     """
+    require_instance(result, "plot_recovery: result", RecoveryResult, "a RecoveryResult")
     part = result.replicates[result.replicates["parameter"] == parameter]
     if part.empty:
         raise InputError(
