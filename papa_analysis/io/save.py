@@ -119,6 +119,8 @@ def save_dataset(
     target.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}{NEW_TAG}", dir=target.parent))
     try:
+        # mkdtemp makes the folder private (0o700); the dataset gets a new folder's usual mode
+        tmp.chmod(_new_folder_mode())
         resources = _write_tables(typed, tmp, format)
         schemas = {name: table_schema(name).to_json() for name in resources}
         # the descriptor is written last: a folder that has one holds every table file
@@ -257,6 +259,13 @@ def _swap_in(new: Path, target: Path) -> None:
 def _rename(src: Path, dst: Path) -> None:
     """One rename, on its own so that tests can interrupt a save at each step."""
     os.rename(src, dst)
+
+
+def _new_folder_mode() -> int:
+    """The mode ``mkdir`` gives a new folder: 0o777 less this process's umask."""
+    umask = os.umask(0)
+    os.umask(umask)
+    return 0o777 & ~umask
 
 
 def _write_tables(tables: dict[str, pd.DataFrame], folder: Path, fmt: str) -> dict[str, Resource]:

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import os
+import stat
+
 import pytest
 
 from papa_analysis.cli import main
@@ -174,3 +177,15 @@ def test_long_id_is_a_validation_error_not_an_os_error(tmp_path, example):
     )
     with pytest.raises(DatasetError, match="expected at most 64 characters"):
         save_dataset(ds, tmp_path / "long")
+
+
+def test_a_saved_dataset_has_a_new_folders_usual_mode(tmp_path, example):
+    # the swap builds the dataset in a private temporary folder; it must not stay private
+    old = os.umask(0o022)
+    try:
+        out = save_dataset(example, tmp_path / "shared")
+        (tmp_path / "plain").mkdir()
+    finally:
+        os.umask(old)
+    assert stat.S_IMODE(out.stat().st_mode) == stat.S_IMODE((tmp_path / "plain").stat().st_mode)
+    assert stat.S_IMODE(out.stat().st_mode) == 0o755
