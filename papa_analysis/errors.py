@@ -17,3 +17,13 @@ class InputError(PapaError, ValueError):
 
 class NotIdentifiableError(PapaError):
     """The data cannot determine a requested quantity (e.g. no passes to cluster)."""
+
+
+class LeftOutWarning(UserWarning):
+    """An analysis left whole units (sessions, pairs, actors) out of its result.
+
+    Raised through :func:`papa_analysis.coverage.warn_left_out`, whose message names the
+    analysis, every unit left out and why. The report lists each one in its warnings
+    section; ``warnings.simplefilter("error", LeftOutWarning)`` makes a pipeline that must
+    use every session stop instead.
+    """

@@ -21,6 +21,7 @@ import pandas as pd
 
 from papa_analysis.clustering.gap import RULES, choose_k, gap_statistic
 from papa_analysis.clustering.kmeans import check_n_init, kmeans
+from papa_analysis.coverage import no_block, sessions_without_phase, warn_left_out
 from papa_analysis.errors import InputError, NotIdentifiableError
 from papa_analysis.geometry import SIDES, TaskGeometry
 from papa_analysis.inputs import RandomState, is_integer, require_columns
@@ -356,7 +357,10 @@ def _passes(trials: pd.DataFrame, blocks: pd.DataFrame | None, where: str) -> pd
                 f"{where}: trials has (session_id, block) not in blocks: "
                 f"{list(bad.itertuples(index=False, name=None))}"
             )
-        passed &= (keyed["phase"] == "experimental").to_numpy()
+        phases = ["experimental"]
+        missing = sessions_without_phase(blocks, phases, among=trials["session_id"].unique())
+        warn_left_out(where, "session", missing, no_block(phases), stacklevel=4)
+        passed &= keyed["phase"].isin(phases).to_numpy()
     rows = trials.loc[passed]
     side = rows["pickup_side"]
     x = pd.to_numeric(rows["release_x"], errors="coerce").to_numpy(dtype=float)

@@ -26,6 +26,7 @@ from typing import Any, Literal
 import numpy as np
 import pandas as pd
 
+from papa_analysis.coverage import no_block, sessions_without_phase, warn_left_out
 from papa_analysis.errors import InputError
 from papa_analysis.events import with_derived_events
 from papa_analysis.geometry import SIDES, TARGET_COLORS
@@ -316,16 +317,19 @@ def _trial_table(
         trials = with_derived_events(dataset).trials
     require_columns(trials, "trials", ["pickup_side", "passed"])
     actors = dataset.actors()
-    if phases is not None:
-        actors = actors[actors["phase"].isin(list(phases))]
     if conditions is not None:
         actors = actors[actors["condition"].isin(list(conditions))]
+    missing = [] if phases is None else sessions_without_phase(actors, phases)
+    if phases is not None:
+        actors = actors[actors["phase"].isin(list(phases))]
     wide = _actors_wide(actors)
     table = trials.merge(wide, on=["session_id", "block"], how="inner")
     if table.empty:
         raise InputError(
             f"trials: no trial left after keeping conditions {conditions} and phases {phases}"
         )
+    if missing:
+        warn_left_out("decision table", "session", missing, no_block(phases), stacklevel=4)
     table = table.sort_values(["session_id", "block", "trial"], ignore_index=True)
     geometry = dataset.geometry
     colors = table["color"].astype(object)

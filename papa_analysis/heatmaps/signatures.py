@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from papa_analysis.coverage import no_block, sessions_without_phase, warn_left_out
 from papa_analysis.errors import InputError
 from papa_analysis.geometry import SIDES, TaskGeometry
 from papa_analysis.heatmaps.histogram import (
@@ -72,6 +73,46 @@ class Signatures:
 
     def __len__(self) -> int:
         return int(self.counts.shape[0])
+
+    def without_empty(self) -> Signatures:
+        """These signatures less those that counted no sample, with a warning naming them.
+
+        An actor whose hand was never tracked in a block (every sample missing or off the
+        table) has an empty signature, which no EMD can compare; leave it out this way
+        rather than losing the whole comparison.
+
+        Returns
+        -------
+        Signatures
+            The non-empty ones, in the same order (``self`` when none is empty).
+
+        Warns
+        -----
+        LeftOutWarning
+            Naming each unit and block left out.
+
+        Examples
+        --------
+        >>> import warnings
+        >>> from papa_analysis.heatmaps.histogram import grid_edges
+        >>> x, y = grid_edges((2, 2))
+        >>> counts = np.array([np.ones((2, 2)), np.zeros((2, 2))], np.int64)
+        >>> s = Signatures(pd.DataFrame({"unit": ["S1", "S2"], "block": 1}), counts, x, y)
+        >>> with warnings.catch_warnings():
+        ...     warnings.simplefilter("ignore")
+        ...     kept = s.without_empty()
+        >>> kept.index["unit"].tolist()
+        ['S1']
+        """
+        empty = self.counts.sum(axis=(1, 2)) == 0
+        if not empty.any():
+            return self
+        gone = self.index.loc[empty]
+        names = gone["unit"].astype(str)
+        if "block" in gone:
+            names = names + " block " + gone["block"].astype(str)
+        warn_left_out("signatures", "unit", names, "no sample counted", stacklevel=3)
+        return Signatures(self.index.loc[~empty], self.counts[~empty], self.x_edges, self.y_edges)
 
     @property
     def cell_size(self) -> tuple[float, float]:
@@ -256,9 +297,11 @@ def _units(blocks: pd.DataFrame, level: str, phases: Sequence[str] | None) -> pd
     _unique(blocks, "blocks", list(_BLOCK_KEYS))
     if phases is not None:
         phases = [phases] if isinstance(phases, str) else list(phases)
+        missing = sessions_without_phase(blocks, phases)
         blocks = blocks.loc[blocks["phase"].isin(phases)]
         if blocks.empty:
             raise InputError(f"blocks: no block has phase in {phases}")
+        warn_left_out("signatures", "session", missing, no_block(phases), stacklevel=4)
     blocks = blocks.sort_values(list(_BLOCK_KEYS)).reset_index(drop=True)
     if level == "pair":
         units = blocks[[*_BLOCK_KEYS, "phase"]].copy()

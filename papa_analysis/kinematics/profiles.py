@@ -21,6 +21,7 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
+from papa_analysis.coverage import warn_left_out
 from papa_analysis.differentiate import central_difference
 from papa_analysis.errors import InputError
 from papa_analysis.geometry import SIDES
@@ -219,7 +220,26 @@ def segment_profiles(
     failed_rows = table["note"] != ""
     table.loc[failed_rows, ["duration_s", "distance_m", "peak_speed_m_s", "peak_time_rel"]] = np.nan
     profiles[failed_rows.to_numpy()] = np.nan
+    _warn_units_without_profile(table)
     return SegmentProfiles(segments=table, profiles=profiles, rel_time=rel_time)
+
+
+def _warn_units_without_profile(table: pd.DataFrame) -> None:
+    """Warn of each participant (or session side) none of whose segments has a profile."""
+    named = "participant_id" in table and table["participant_id"].notna().all()
+    who = ["session_id", "participant_id" if named else "side"]
+    noted = (table["note"] != "").groupby([table[c].astype(str) for c in who]).all()
+    gone = noted[noted].index
+    if len(gone):
+        first = table.set_index(who).loc[gone[0], "note"]
+        example = first.iloc[0] if isinstance(first, pd.Series) else first
+        warn_left_out(
+            "speed profiles",
+            who[1].removesuffix("_id"),
+            ["/".join(map(str, key)) for key in gone],
+            f"no segment with a profile, e.g. {example!r}",
+            stacklevel=4,
+        )
 
 
 def participant_profiles(

@@ -15,6 +15,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 import pandas as pd
 
+from papa_analysis.coverage import no_block, sessions_without_phase, warn_left_out
 from papa_analysis.errors import InputError, PapaError
 from papa_analysis.inputs import require_columns, require_frame
 from papa_analysis.schema import table_schema
@@ -135,9 +136,12 @@ def compare_groups(
     Examples
     --------
     >>> v = pd.DataFrame({"cond": ["a", "a", "b", "b", "b"], "y": [1.0, 2.0, 2.0, 4.0, np.nan]})
-    >>> res = compare_groups(v, "y", "cond", unit="pair", measure="demo", tests=["anova"])
+    >>> import warnings
+    >>> with warnings.catch_warnings():
+    ...     warnings.simplefilter("ignore")
+    ...     res = compare_groups(v, "y", "cond", unit="pair", measure="demo", tests=["anova"])
     >>> res.notes[0]
-    '1 pair(s) excluded: demo undefined (NaN): row(s) 4'
+    'demo: 1 pair(s) left out (no value (NaN)): 4'
     """
     values = require_frame(values, "values")
     require_columns(values, "values", [dv, between, *unit_columns])
@@ -202,7 +206,7 @@ def _excluded_note(
     measure: str,
     unit_columns: Sequence[str],
 ) -> list[str]:
-    """The note naming the units left out because their measure or group is missing."""
+    """The note (and warning) naming the units left out: their measure or group is missing."""
     if not undefined.any():
         return []
     who = (
@@ -210,11 +214,8 @@ def _excluded_note(
         if unit_columns
         else values.index[undefined].tolist()
     )
-    shown = ", ".join(map(str, who[:10])) + (" ..." if len(who) > 10 else "")
-    label = "/".join(unit_columns) if unit_columns else "row(s)"
-    return [
-        f"{int(undefined.sum())} {unit}(s) excluded: {measure} undefined (NaN): {label} {shown}"
-    ]
+    message = warn_left_out(measure, unit, who, "no value (NaN)", stacklevel=4)
+    return [] if message is None else [message]
 
 
 def _group_notes(groups: pd.DataFrame, between: str, unit: str) -> list[str]:
@@ -302,11 +303,14 @@ def _with_condition(df: pd.DataFrame, sessions: pd.DataFrame) -> pd.DataFrame:
     return df.merge(sessions[["session_id", "condition"]], on="session_id", how="left")
 
 
-def _sessions_without_blocks(sessions: pd.DataFrame, exp: pd.DataFrame) -> list[str]:
-    missing = sorted(set(sessions["session_id"]) - set(exp["session_id"]))
-    if not missing:
-        return []
-    return [f"session(s) {missing} have no experimental block and are left out"]
+def _sessions_without_blocks(
+    sessions: pd.DataFrame, blocks: pd.DataFrame, measure: str
+) -> list[str]:
+    """The note (and warning) naming the sessions that have no experimental block."""
+    phases = ["experimental"]
+    missing = sessions_without_phase(blocks, phases, among=sessions["session_id"])
+    message = warn_left_out(measure, "session", missing, no_block(phases), stacklevel=4)
+    return [] if message is None else [message]
 
 
 def _add_notes(res: GroupComparison, notes: Sequence[str]) -> GroupComparison:
@@ -400,7 +404,7 @@ def division_of_labour(
         tests=("anova", "bayes"),
         r=r,
     )
-    return _add_notes(res, _sessions_without_blocks(sessions, exp))
+    return _add_notes(res, _sessions_without_blocks(sessions, blocks, "division of labour"))
 
 
 def pass_percentages(
@@ -508,7 +512,7 @@ def pass_percentages(
         ],
         sessions,
     )
-    notes = _sessions_without_blocks(sessions, exp)
+    notes = _sessions_without_blocks(sessions, blocks, "pass percentage")
     unknown = int(out["n_unknown"].sum())
     if unknown:
         notes.append(

@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from papa_analysis.errors import InputError
+from papa_analysis.errors import InputError, LeftOutWarning
 from papa_analysis.heatmaps.histogram import trajectory_histogram
 from papa_analysis.heatmaps.signatures import Signatures, dataset_signatures, signatures
 from papa_analysis.io.dataset import Dataset, DatasetMeta
@@ -101,7 +101,8 @@ def test_signatures_without_optional_tables_and_with_all_phases():
     s = signatures(ds.frames, ds.blocks, level="actor", bins=(4, 4), phases=None)
     assert len(s) == 10
     assert not {"condition", "kind", "agent_group"} & set(s.index.columns)
-    only_practice = signatures(ds.frames, ds.blocks, bins=(4, 4), phases="practice")
+    with pytest.warns(LeftOutWarning, match=r"1 session\(s\) left out \(no practice block\): S2"):
+        only_practice = signatures(ds.frames, ds.blocks, bins=(4, 4), phases="practice")
     assert only_practice.index["block"].tolist() == [1]
     assert only_practice.index.loc[0, ["n_counted", "n_nan"]].tolist() == [9, 1]
 
@@ -111,6 +112,11 @@ def test_a_block_without_frames_has_an_empty_signature():
     frames = ds.frames[~((ds.frames.session_id == "S2") & (ds.frames.block == 2))]
     s = signatures(frames, ds.blocks, bins=(4, 4))
     assert s.index.loc[3, "n_counted"] == 0 and s.counts[3].sum() == 0
+    with pytest.warns(
+        LeftOutWarning, match=r"1 unit\(s\) left out \(no sample counted\): S2 block 2"
+    ):
+        kept = s.without_empty()
+    assert len(kept) == len(s) - 1 and (kept.counts.sum(axis=(1, 2)) > 0).all()
 
 
 def test_histogram_view_of_one_signature():

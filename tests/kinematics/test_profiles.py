@@ -7,7 +7,7 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from papa_analysis.errors import InputError
+from papa_analysis.errors import InputError, LeftOutWarning
 from papa_analysis.kinematics import (
     SegmentProfiles,
     group_profiles,
@@ -131,7 +131,8 @@ def test_smoothing_in_batch_equals_speed_per_segment():
     v = speed(f["time"], f[["x", "y", "z"]], smooth=smooth)
     assert res.segments["peak_speed_m_s"].iloc[0] == pytest.approx(v.max(), rel=1e-12)
     # a window longer than a movement marks it instead of failing the whole table
-    res = segment_profiles(frames, segments, smooth=("savgol", 0.6, 2), n_samples=32)
+    with pytest.warns(LeftOutWarning, match="shorter than the smoothing window"):
+        res = segment_profiles(frames, segments, smooth=("savgol", 0.6, 2), n_samples=32)
     notes = res.segments["note"]
     # durations 0.8, 0.5, 0.9, 0.7, 0.4 s
     assert notes.str.contains("shorter than the smoothing window").tolist() == [
@@ -155,7 +156,8 @@ def test_unusable_segments_are_marked_not_dropped():
     )
     hole = frames.index[(frames["session_id"] == "S2") & (frames["point"] == "hand_B")][10]
     frames.loc[hole, "x"] = np.nan
-    res = segment_profiles(frames, pd.concat([segments, extra], ignore_index=True))
+    with pytest.warns(LeftOutWarning, match=r"2 side\(s\) left out .*: S2/A, S2/B$"):
+        res = segment_profiles(frames, pd.concat([segments, extra], ignore_index=True))
     notes = res.segments["note"].tolist()
     assert notes[:4] == [""] * 4
     assert notes[4].startswith("tracking drop-out: 1 of")

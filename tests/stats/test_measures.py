@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from papa_analysis.errors import InputError
+from papa_analysis.errors import InputError, LeftOutWarning
 from papa_analysis.stats import (
     compare_groups,
     division_of_labour,
@@ -105,11 +105,12 @@ def test_division_trials_without_pickup_and_empty_pairs():
         "d2": ("HAI-deception", [_block("A"), _block("B")]),
     }
     trials, blocks, sessions, _ = make_study(spec)
-    res = division_of_labour(trials, blocks, sessions)
+    with pytest.warns(LeftOutWarning, match="h3"):
+        res = division_of_labour(trials, blocks, sessions)
     v = res.values.set_index("session_id")
     assert (v.loc["h1", "n_trials"], v.loc["h1", "n_pickups"]) == (5, 4)
     assert np.isnan(v.loc["h3", "division_of_labour"])
-    assert any("1 pair(s) excluded" in n and "h3" in n for n in res.notes)
+    assert "division of labour: 1 pair(s) left out (no value (NaN)): h3" in res.notes
     assert any("no pair in group(s) ['HAI-informed']" in n for n in res.notes)
     assert res.anova["n_groups"].iloc[0] == 2
 
@@ -141,8 +142,26 @@ def test_sessions_without_experimental_blocks_are_noted():
         {"h1": ("HHI", [_block("AB"), _block("AA")]), "h2": ("HHI", [_block("A"), _block("B")])}
     )
     sessions = pd.concat([sessions, pd.DataFrame({"session_id": ["x9"], "condition": ["HHI"]})])
-    res = division_of_labour(trials, blocks, sessions)
-    assert res.notes[0] == "session(s) ['x9'] have no experimental block and are left out"
+    with pytest.warns(LeftOutWarning) as caught:
+        res = division_of_labour(trials, blocks, sessions)
+    expected = "division of labour: 1 session(s) left out (no experimental block): x9"
+    assert res.notes[0] == expected
+    assert [str(w.message) for w in caught] == [expected]
+
+
+def test_units_without_a_value_are_named_in_the_notes_and_warned():
+    values = pd.DataFrame({"session_id": ["s1", "s2", "s3"], "cond": "HHI", "y": [1, np.nan, 2]})
+    with pytest.warns(LeftOutWarning, match=r"demo: 1 pair\(s\) left out \(no value \(NaN\)\): s2"):
+        res = compare_groups(
+            values,
+            "y",
+            "cond",
+            unit="pair",
+            measure="demo",
+            unit_columns=["session_id"],
+            tests=["anova"],
+        )
+    assert res.notes[0] == "demo: 1 pair(s) left out (no value (NaN)): s2"
 
 
 def test_pass_percentages_per_actor(study):
@@ -258,8 +277,9 @@ def test_emd_comparisons_take_the_heatmap_helpers_columns():
 def test_emd_comparisons_missing_values_and_errors():
     table = _emd_table().query("level == 'pair'")
     table.loc[table["unit"] == "pair-HHI-3", "emd"] = np.nan
-    res = emd_comparisons(table)["pair"]
-    assert any("1 pair unit(s) excluded" in n and "pair-HHI-3" in n for n in res.notes)
+    with pytest.warns(LeftOutWarning, match="pair-HHI-3"):
+        res = emd_comparisons(table)["pair"]
+    assert "EMD: 1 pair unit(s) left out (no value (NaN)): pair-HHI-3" in res.notes
     clash = table.copy()
     clash.loc[clash.index[0], "group"] = "HAI-informed"
     with pytest.raises(InputError, match="appear in more than one group"):

@@ -7,7 +7,6 @@ import pandas as pd
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from papa_analysis.errors import NotIdentifiableError
 from papa_analysis.events import subtask_segments
 from papa_analysis.events.segments import SubtaskSegments
 from papa_analysis.io.dataset import Dataset
@@ -20,21 +19,6 @@ ALPHA = 0.05
 def segments(dataset: Dataset, ctx: Context) -> SubtaskSegments:
     """Subtask segments of every actor, computed once per report."""
     return ctx.cached("segments", lambda: subtask_segments(dataset))
-
-
-def experimental(dataset: Dataset) -> Dataset:
-    """Only the experimental blocks (the paper analyses no practice block)."""
-    blocks = dataset.blocks[dataset.blocks["phase"] == "experimental"]
-    if blocks.empty:
-        raise NotIdentifiableError("the dataset has no experimental blocks")
-    if len(blocks) == len(dataset.blocks):
-        return dataset
-    keep = blocks[["session_id", "block"]]
-    return dataset.with_tables(
-        blocks=blocks,
-        trials=dataset.trials.merge(keep, on=["session_id", "block"]),
-        frames=dataset.frames.merge(keep, on=["session_id", "block"]),
-    )
 
 
 def sessions_of(dataset: Dataset, *conditions: str) -> list[str]:

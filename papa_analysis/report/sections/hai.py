@@ -240,8 +240,8 @@ def build_trajectories(dataset: Dataset, ctx: Context, section: Section) -> None
         ),
         Table("heatmap_panels", panels, "Sessions and frame rows behind each heat map."),
     )
-    pair_sig = dataset_signatures(dataset, level="pair")
-    actor_sig = dataset_signatures(dataset, level="actor")
+    pair_sig = dataset_signatures(dataset, level="pair").without_empty()
+    actor_sig = dataset_signatures(dataset, level="actor").without_empty()
     engine = {"jobs": ctx.jobs, "executor": ctx.executor, "progress": False}
     pairs = pairwise_emd(pair_sig, within=("condition", "block"), **engine)
     # Actors are compared only with actors standing on the same side in the same block: in
