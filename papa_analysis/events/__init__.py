@@ -24,7 +24,7 @@ from papa_analysis.events.gaps import (
     flag_gap_trials,
     interpolate_gaps,
 )
-from papa_analysis.events.movements import movement_segments, planar_speed
+from papa_analysis.events.movements import movement_segments, planar_speed, track_speed
 from papa_analysis.events.pickups import (
     derive_events,
     derive_trial_events,
@@ -51,6 +51,7 @@ __all__ = [
     "interpolate_gaps",
     "movement_segments",
     "planar_speed",
+    "track_speed",
     "subtask_segments",
     "with_derived_events",
 ]

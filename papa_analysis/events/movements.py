@@ -46,8 +46,11 @@ MOVEMENT_COLUMNS = (
     "y_end",
     "distance_m",
     "threshold_m_s",
+    "dims",
     "truncated",
 )
+#: The table plane: the default coordinates of a movement's speed.
+PLANAR = ("x", "y")
 
 
 def planar_speed(
@@ -58,7 +61,48 @@ def planar_speed(
     smooth_s: float = SMOOTH_S,
     starts: np.ndarray | None = None,
 ) -> np.ndarray:
-    """Speed in the table plane at each sample (m/s), from the recorded (uneven) times.
+    """Speed in the table plane at each sample (m/s): :func:`track_speed` of ``(x, y)``.
+
+    Parameters
+    ----------
+    time, x, y : numpy.ndarray
+        Sample times (s, strictly increasing within each segment) and positions (m).
+    smooth_s : float
+        Width of the moving average; 0 disables smoothing.
+    starts : numpy.ndarray of int, optional
+        First index of each independent segment (see :func:`track_speed`).
+
+    Returns
+    -------
+    numpy.ndarray
+        Speed per sample (NaN in segments of fewer than three samples).
+
+    Examples
+    --------
+    >>> t = np.arange(5) / 10
+    >>> planar_speed(t, 0.5 * t, 0 * t, smooth_s=0).round(6).tolist()
+    [0.5, 0.5, 0.5, 0.5, 0.5]
+    """
+    try:
+        x, y = (np.asarray(a, dtype="float64") for a in (x, y))
+    except (TypeError, ValueError) as exc:
+        raise InputError(f"time, x and y must be arrays of numbers: {exc}") from None
+    if not (x.ndim == y.ndim == 1 and x.size == y.size):
+        raise InputError(
+            f"time, x and y must be non-empty 1-D arrays of one length, got shapes "
+            f"{np.shape(time)}, {x.shape} and {y.shape}"
+        )
+    return track_speed(time, np.column_stack([x, y]), smooth_s=smooth_s, starts=starts)
+
+
+def track_speed(
+    time: np.ndarray,
+    coords: np.ndarray,
+    *,
+    smooth_s: float = SMOOTH_S,
+    starts: np.ndarray | None = None,
+) -> np.ndarray:
+    """Speed at each sample (m/s) over the given coordinates, from the recorded (uneven) times.
 
     Velocity is the second-order finite difference against the actual sample times
     (:func:`papa_analysis.differentiate.central_difference`), smoothed by a centred moving
@@ -67,8 +111,11 @@ def planar_speed(
 
     Parameters
     ----------
-    time, x, y : numpy.ndarray
-        Sample times (s, strictly increasing within each segment) and positions (m).
+    time : numpy.ndarray, shape (n,)
+        Sample times (s, strictly increasing within each segment).
+    coords : numpy.ndarray, shape (n, d)
+        Positions (m), one column per coordinate: ``(x, y)`` for speed in the table plane,
+        ``(x, y, z)`` for reaches with a large vertical part.
     smooth_s : float
         Width of the moving average; 0 disables smoothing.
     starts : numpy.ndarray of int, optional
@@ -83,17 +130,17 @@ def planar_speed(
     Examples
     --------
     >>> t = np.arange(5) / 10
-    >>> planar_speed(t, 0.5 * t, 0 * t, smooth_s=0).round(6).tolist()
+    >>> track_speed(t, np.column_stack([0.3 * t, 0 * t, 0.4 * t]), smooth_s=0).round(6).tolist()
     [0.5, 0.5, 0.5, 0.5, 0.5]
     """
     try:
-        time, x, y = (np.asarray(a, dtype="float64") for a in (time, x, y))
+        time, coords = np.asarray(time, dtype="float64"), np.asarray(coords, dtype="float64")
     except (TypeError, ValueError) as exc:
-        raise InputError(f"time, x and y must be arrays of numbers: {exc}") from None
-    if not (time.ndim == x.ndim == y.ndim == 1 and time.size == x.size == y.size > 0):
+        raise InputError(f"time and coords must be arrays of numbers: {exc}") from None
+    if not (time.ndim == 1 and coords.ndim == 2 and time.size == coords.shape[0] > 0):
         raise InputError(
-            f"time, x and y must be non-empty 1-D arrays of one length, got shapes {time.shape}, "
-            f"{x.shape} and {y.shape}"
+            f"time must be a non-empty 1-D array and coords an array of one row per time, "
+            f"got shapes {time.shape} and {coords.shape}"
         )
     n = time.size
     starts = np.array([0]) if starts is None else np.asarray(starts, dtype=np.int64)
@@ -106,8 +153,7 @@ def planar_speed(
     # differentiate only the segments long enough for the three-point stencil
     kept_starts = np.cumsum(np.r_[0, lengths[~short][:-1]])
     t = time[keep]
-    f = np.column_stack([x[keep], y[keep]])
-    velocity = central_difference(t, f, kept_starts, lengths[~short])
+    velocity = central_difference(t, coords[keep], kept_starts, lengths[~short])
     if smooth_s > 0:
         gaps = np.diff(t)
         within = np.ones(gaps.size, dtype=bool)
@@ -118,7 +164,7 @@ def planar_speed(
             # average the velocity, not the speed: noise then cancels instead of adding up
             smoothed = segment_moving_average(velocity, kept_starts, lengths[~short], width)
             velocity = np.where(np.isnan(velocity), np.nan, smoothed)
-    speed[keep] = np.hypot(velocity[:, 0], velocity[:, 1])
+    speed[keep] = np.sqrt((velocity**2).sum(axis=1))
     return speed
 
 
@@ -162,6 +208,7 @@ def movement_segments(
     threshold_m_s: float | None = None,
     min_peak_speed_m_s: float = MIN_PEAK_SPEED_M_S,
     smooth_s: float = SMOOTH_S,
+    dims: Sequence[str] = PLANAR,
 ) -> pd.DataFrame:
     """Segment tracked points' movements from their speed, trial by trial.
 
@@ -185,7 +232,10 @@ def movement_segments(
     min_peak_speed_m_s : float
         Smallest peak speed of a movement (default 0.2 m/s).
     smooth_s : float
-        Moving-average width for the speed (default 0.05 s; see :func:`planar_speed`).
+        Moving-average width for the speed (default 0.05 s; see :func:`track_speed`).
+    dims : sequence of str, default ("x", "y")
+        Coordinates the speed is taken over: the table plane by default; ``("x", "y",
+        "z")`` for reaches that are mostly vertical (lifting, placing on a shelf).
 
     Returns
     -------
@@ -196,9 +246,11 @@ def movement_segments(
         (first and last sample at or above the threshold, s), ``duration_s``, ``t_peak``,
         ``peak_speed_m_s``, ``peak_fraction`` (share of the duration elapsed at the peak),
         ``x_start, y_start, x_end, y_end`` (m), ``distance_m`` (straight line between the
-        ends), ``threshold_m_s`` (the threshold used) and ``truncated`` (the movement
-        reaches the trial's first or last sample or a drop-out, so its true extent is
-        unknown; velocity-profile analyses usually leave these out).
+        ends, over ``dims``), ``threshold_m_s`` (the threshold used), ``dims`` (the
+        coordinates of the speed, joined by ``+``) and ``truncated``: ``""`` for a whole
+        movement, else the end that was cut, ``"start"``, ``"end"`` or ``"both"`` (it
+        reaches the trial's first or last sample or a drop-out there, so its true extent
+        is unknown; velocity-profile analyses usually leave these out).
 
     Raises
     ------
@@ -219,7 +271,10 @@ def movement_segments(
     (1, 1.4)
     """
     keys = trial_keys()
-    require_columns(frames, "frames", [*keys, "time", "point", "x", "y"])
+    dims = _check_dims(dims)
+    require_columns(
+        frames, "frames", list(dict.fromkeys([*keys, "time", "point", "x", "y", *dims]))
+    )
     check_positive(onset_fraction, "onset_fraction")
     check_positive(min_peak_speed_m_s, "min_peak_speed_m_s")
     if threshold_m_s is not None:
@@ -228,10 +283,11 @@ def movement_segments(
     points = _chosen_points(frames, points)
     actors = _block_actors(blocks)
     rows = []
-    for (session, block, trial), pt, t, px, py in _tracks(frames, points, keys):
+    for (session, block, trial), pt, t, xyz in _tracks(frames, points, keys, dims):
         side = pt.removeprefix("hand_") if pt in ("hand_A", "hand_B") else None
         who = actors.get((session, block, side)) if side else None
-        speed = planar_speed(t, px, py, smooth_s=smooth_s)
+        px, py, coords = xyz[:, 0], xyz[:, 1], xyz[:, 2:]
+        speed = track_speed(t, coords, smooth_s=smooth_s)
         found = _movements(speed, onset_fraction, threshold_m_s, min_peak_speed_m_s)
         for number, (s, e, p, thr) in enumerate(found, start=1):
             duration = t[e] - t[s]
@@ -254,9 +310,10 @@ def movement_segments(
                     py[s],
                     px[e],
                     py[e],
-                    float(np.hypot(px[e] - px[s], py[e] - py[s])),
+                    float(np.linalg.norm(coords[e] - coords[s])),
                     thr,
-                    _truncated(speed, s, e),
+                    "+".join(dims),
+                    _cut_end(speed, s, e),
                 )
             )
     return pd.DataFrame(rows, columns=list(MOVEMENT_COLUMNS))
@@ -290,30 +347,42 @@ def _block_actors(blocks: pd.DataFrame | None) -> dict[tuple[str, int, str], str
     }
 
 
+def _check_dims(dims: Sequence[str]) -> tuple[str, ...]:
+    if isinstance(dims, str) or not set(dims) <= {"x", "y", "z"} or len(set(dims)) != len(dims):
+        raise InputError(f"dims: expected distinct names among 'x', 'y', 'z', got {dims!r}")
+    if not dims:
+        raise InputError("dims: expected at least one of 'x', 'y', 'z', got none")
+    return tuple(dims)
+
+
 def _tracks(
-    frames: pd.DataFrame, points: list[str], keys: list[str]
-) -> Iterator[tuple[tuple, str, np.ndarray, np.ndarray, np.ndarray]]:
-    """Each (trial, point) track of ``points`` in time order: key, point, t, x, y."""
+    frames: pd.DataFrame, points: list[str], keys: list[str], dims: tuple[str, ...]
+) -> Iterator[tuple[tuple, str, np.ndarray, np.ndarray]]:
+    """Each (trial, point) track of ``points`` in time order: key, point, t, and positions
+    as columns ``x, y`` then ``dims``."""
     sub = frames[frames["point"].astype(str).isin(points).to_numpy()]
     codes = sub.groupby([*keys, "point"], sort=True, observed=True).ngroup().to_numpy()
     time = sub["time"].to_numpy(dtype="float64")
     order = np.lexsort((time, codes))
     codes, time = codes[order], time[order]
-    x = sub["x"].to_numpy(dtype="float64", na_value=np.nan)[order]
-    y = sub["y"].to_numpy(dtype="float64", na_value=np.nan)[order]
+    xyz = np.column_stack(
+        [sub[c].to_numpy(dtype="float64", na_value=np.nan)[order] for c in ("x", "y", *dims)]
+    )
     starts = np.flatnonzero(np.r_[True, codes[1:] != codes[:-1]])
     stops = np.r_[starts[1:], codes.size]
     firsts = sub.iloc[order[starts]]
     names = zip(key_tuples(firsts), firsts["point"].astype(str), strict=True)
     for a, b, (key, pt) in zip(starts, stops, names, strict=True):
-        yield key, pt, time[a:b], x[a:b], y[a:b]
+        yield key, pt, time[a:b], xyz[a:b]
 
 
-def _truncated(speed: np.ndarray, start: int, end: int) -> bool:
-    """Whether a movement touches its track's edge or a drop-out (its extent is unknown)."""
-    if start == 0 or end == speed.size - 1:
-        return True
-    return bool(np.isnan(speed[start - 1]) or np.isnan(speed[end + 1]))
+def _cut_end(speed: np.ndarray, start: int, end: int) -> str:
+    """Which end of a movement touches its track's edge or a drop-out (extent unknown)."""
+    cut_start = start == 0 or bool(np.isnan(speed[start - 1]))
+    cut_end = end == speed.size - 1 or bool(np.isnan(speed[end + 1]))
+    return {(False, False): "", (True, False): "start", (False, True): "end"}.get(
+        (cut_start, cut_end), "both"
+    )
 
 
 def _movements(

@@ -7,7 +7,7 @@ import pandas as pd
 import pytest
 
 from papa_analysis.errors import InputError
-from papa_analysis.events import movement_segments, planar_speed
+from papa_analysis.events import movement_segments, planar_speed, track_speed
 from tests.events.synthetic import point_track
 
 RATE = 70.0
@@ -39,7 +39,7 @@ def test_one_minimum_jerk_reach():
     # position at TAU_ON: 10 tau^3 - 15 tau^4 + 6 tau^5 = 0.0019167 of the distance
     assert row["distance_m"] == pytest.approx(0.6 * (1 - 2 * 0.0019167), abs=0.005)
     assert row["threshold_m_s"] == pytest.approx(0.05 * row["peak_speed_m_s"])
-    assert not row["truncated"] and row["side"] == "A" and row["movement"] == 1
+    assert row["truncated"] == "" and row["side"] == "A" and row["movement"] == 1
 
 
 def test_uneven_sampling_uses_the_recorded_times():
@@ -75,13 +75,15 @@ def test_truncated_movements_and_participants():
         {"session_id": ["S1"], "block": [1], "actor_A": ["P1"], "actor_B": ["P2"]}
     )
     m = movement_segments(holey, blocks=blocks)
-    assert m.groupby("point")["truncated"].all().to_dict() == {"hand_A": True, "hand_B": True}
+    # hand_A moves at the first sample; hand_B's reach is cut by the drop-out at 0.6-0.7 s
+    cut = m.groupby("point")["truncated"].agg(list).to_dict()
+    assert cut["hand_A"][0] == "start" and "end" in cut["hand_B"] and "" not in cut["hand_B"]
     assert dict(zip(m["point"], m["participant_id"], strict=False)) == {
         "hand_A": "P1",
         "hand_B": "P2",
     }
     whole = movement_segments(frames[frames["point"] == "hand_B"])
-    assert not whole["truncated"].any()
+    assert (whole["truncated"] == "").all()
 
 
 def test_points_and_bad_inputs():
@@ -101,3 +103,16 @@ def test_points_and_bad_inputs():
         movement_segments(f, points=["extra_stylus"], smooth_s=np.nan)
     with pytest.raises(InputError, match=r"frames lacks column\(s\) \['y'\]"):
         movement_segments(f.drop(columns="y"))
+
+
+def test_speed_over_chosen_dimensions_for_vertical_reaches():
+    t = np.arange(0, 1.5, 1 / RATE)
+    lift = _frames(np.full(t.size, 0.4), t).assign(z=_reach(t, 0.3, 0.6, 0.5))
+    assert movement_segments(lift).empty  # no movement in the table plane
+    up = movement_segments(lift, dims=("x", "y", "z"))
+    assert len(up) == 1 and up["dims"].iloc[0] == "x+y+z" and up["truncated"].iloc[0] == ""
+    assert up["distance_m"].iloc[0] == pytest.approx(0.5, abs=0.01)
+    speed = track_speed(t, lift[["x", "y", "z"]].to_numpy(), smooth_s=0)
+    assert np.nanmax(speed) == pytest.approx(up["peak_speed_m_s"].iloc[0], rel=0.05)
+    with pytest.raises(InputError, match="dims: expected distinct names"):
+        movement_segments(lift, dims=("x", "w"))

@@ -99,8 +99,11 @@ def _is_missing(block):
     return type(block).__name__ == "Missing"
 
 
-def test_cli_report(small_study, tmp_path, capsys):
-    assert main(["report", str(small_study), "--out", str(tmp_path / "cli"), "--jobs", "1"]) == 0
+def test_cli_report(tmp_path, capsys):
+    from tests.conftest import EXAMPLE
+
+    # the sections themselves are tested on the small study above; this is the command
+    assert main(["report", str(EXAMPLE), "--out", str(tmp_path / "cli"), "--jobs", "1"]) == 0
     assert "report written to" in capsys.readouterr().out
     assert (tmp_path / "cli" / "index.html").exists()
 

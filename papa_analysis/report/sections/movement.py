@@ -127,7 +127,7 @@ def _movements_only(
 ) -> None:
     """Without a tracked disc there are no subtasks: profile every speed-segmented reach."""
     moves = movement_segments(frames, blocks=dataset.blocks)
-    moves = moves[~moves["truncated"].astype(bool)].assign(subtask="movement")
+    moves = moves[moves["truncated"] == ""].assign(subtask="movement")
     if moves.empty:
         raise NotIdentifiableError("no complete hand movement was found in the HHI frames")
     profiles = segment_profiles(frames, moves)
