@@ -213,6 +213,31 @@ def seed_sequence(random_state: Any) -> np.random.SeedSequence:
     raise InputError(f"random_state: expected {_RANDOM_STATE_EXPECTED}, got {random_state!r}")
 
 
+def check_dims(dims: Any, name: str) -> tuple[str, ...]:
+    """Coordinates a speed or distance is taken over: distinct names among x, y, z.
+
+    Examples
+    --------
+    >>> check_dims(["x", "y"], "dims")
+    ('x', 'y')
+    >>> check_dims("xy", "dims")
+    Traceback (most recent call last):
+    ...
+    papa_analysis.errors.InputError: dims: expected distinct names among 'x', 'y', 'z', got 'xy'
+    """
+    valid = (
+        not isinstance(dims, str)
+        and isinstance(dims, Sequence)
+        and len(dims) > 0
+        and all(isinstance(d, str) for d in dims)
+        and set(dims) <= {"x", "y", "z"}
+        and len(set(dims)) == len(dims)
+    )
+    if not valid:
+        raise InputError(f"{name}: expected distinct names among 'x', 'y', 'z', got {dims!r}")
+    return tuple(dims)
+
+
 def rows_text(index: pd.Index, limit: int = 5) -> str:
     """Name the first ``limit`` rows of ``index`` for a message.
 

@@ -35,3 +35,28 @@ def example_copy(tmp_path: Path) -> Path:
             resource.pop(key, None)
     descriptor.write_text(json.dumps(package, indent=2) + "\n")
     return dest
+
+
+def hands_only_dataset(folder: Path):
+    """The committed Unity logs imported without their disc, trial events or holder.
+
+    A hands-only log as another lab's tabletop task would give: frames of the two hands
+    and nothing else (``tests/importers/data/unity``, ``examples/mappings/unity.toml``).
+    """
+    import re
+
+    from papa_analysis.importers import import_wide
+
+    root = Path(__file__).resolve().parents[1]
+    for f in (root / "tests/importers/data/unity").iterdir():
+        shutil.copy(f, folder / f.name)
+    text = (root / "examples/mappings/unity.toml").read_text()
+    text = text.replace("../../tests/importers/data/unity/participants.csv", "participants.csv")
+    for section in (
+        r"\[points\.disc\]\n(?:[a-z] = .*\n)+",
+        r"\[holder\]\n(?:.*\n)+?\n",
+        r"\[trials\.[a-z_]+\]\n(?:.*\n)+?\n",
+    ):
+        text = re.sub(section, "", text)
+    (folder / "map.toml").write_text(text)
+    return import_wide(sorted(folder.glob("pickplace_*.csv")), folder / "map.toml")

@@ -37,11 +37,12 @@ def run(args: argparse.Namespace) -> int:
     """Print the agreement summary and the first disagreements; 0 unless an error occurs."""
     from papa_analysis.events import compare_events, derive_events, event_columns
     from papa_analysis.io import load_dataset
+    from papa_analysis.io.files import write_csv
 
     dataset = load_dataset(args.path)
     derived = derive_events(dataset, holder=args.holder)
     if args.out:
-        derived.to_csv(args.out, index=False)
+        write_csv(derived, args.out)
         print(f"derived events of {len(derived)} trials -> {args.out}")
     logged = dataset.trials
     if not any(c in logged.columns and logged[c].notna().any() for c in event_columns()):

@@ -60,6 +60,7 @@ def run(args: argparse.Namespace) -> int:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from papa_analysis.io.files import write_atomically, write_csv
     from papa_analysis.parallel import open_executor
     from papa_analysis.power import TESTS, plot_power_curve, study_power
 
@@ -78,10 +79,13 @@ def run(args: argparse.Namespace) -> int:
             progress=not args.no_progress,
         )
     out.mkdir(exist_ok=True)
-    result.summary.to_csv(out / "power.csv", index=False)
-    result.replicates.to_csv(out / "replicates.csv", index=False)
+    write_csv(result.summary, out / "power.csv")
+    write_csv(result.replicates, out / "replicates.csv")
     ax = plot_power_curve(result.summary, title=TESTS[args.test].title).ax
-    ax.figure.savefig(out / "power_curve.png", dpi=150, bbox_inches="tight")
+    write_atomically(
+        out / "power_curve.png",
+        lambda p: ax.figure.savefig(p, format="png", dpi=150, bbox_inches="tight"),
+    )
     plt.close(ax.figure)
     print(f"power of {args.test}: {TESTS[args.test].title} (seed {args.seed})")
     print(result.summary.to_string(index=False, float_format=lambda v: f"{v:.3f}"))

@@ -51,7 +51,7 @@ __all__ = [
     "interpolate_gaps",
     "movement_segments",
     "planar_speed",
-    "track_speed",
     "subtask_segments",
+    "track_speed",
     "with_derived_events",
 ]

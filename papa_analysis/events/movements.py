@@ -17,7 +17,7 @@ import pandas as pd
 from papa_analysis.differentiate import central_difference, segment_moving_average
 from papa_analysis.errors import InputError
 from papa_analysis.events._tracks import key_tuples, trial_keys
-from papa_analysis.inputs import check_positive, require_columns
+from papa_analysis.inputs import check_dims, check_positive, require_columns
 
 #: Onset / offset threshold as a fraction of the movement's peak speed.
 ONSET_FRACTION = 0.05
@@ -271,7 +271,7 @@ def movement_segments(
     (1, 1.4)
     """
     keys = trial_keys()
-    dims = _check_dims(dims)
+    dims = check_dims(dims, "dims")
     require_columns(
         frames, "frames", list(dict.fromkeys([*keys, "time", "point", "x", "y", *dims]))
     )
@@ -345,14 +345,6 @@ def _block_actors(blocks: pd.DataFrame | None) -> dict[tuple[str, int, str], str
         for row in blocks.itertuples(index=False)
         for side in ("A", "B")
     }
-
-
-def _check_dims(dims: Sequence[str]) -> tuple[str, ...]:
-    if isinstance(dims, str) or not set(dims) <= {"x", "y", "z"} or len(set(dims)) != len(dims):
-        raise InputError(f"dims: expected distinct names among 'x', 'y', 'z', got {dims!r}")
-    if not dims:
-        raise InputError("dims: expected at least one of 'x', 'y', 'z', got none")
-    return tuple(dims)
 
 
 def _tracks(

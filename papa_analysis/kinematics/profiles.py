@@ -25,7 +25,7 @@ from papa_analysis.coverage import warn_left_out
 from papa_analysis.differentiate import central_difference
 from papa_analysis.errors import InputError
 from papa_analysis.geometry import SIDES
-from papa_analysis.inputs import is_finite_number, is_integer, require_columns
+from papa_analysis.inputs import check_dims, is_finite_number, is_integer, require_columns
 from papa_analysis.kinematics.speed import Smooth, check_smooth, smooth_positions
 
 #: Segments needed columns (the others of the segments table are carried along).
@@ -356,13 +356,13 @@ def _check_args(
     smooth: Smooth,
     dims: Sequence[str],
 ) -> list[str]:
-    dims = list(dims)
-    if not dims or len(set(dims)) != len(dims) or not set(dims) <= {"x", "y", "z"}:
-        raise InputError(f"segment_profiles: dims must be distinct names among x, y, z, got {dims}")
+    dims = list(check_dims(dims, "segment_profiles: dims"))
     require_columns(
         frames, "segment_profiles: frames", ("session_id", "block", "time", "point", *dims)
     )
     require_columns(segments, "segment_profiles: segments", SEGMENT_KEYS)
+    if segments.empty:
+        raise InputError("segment_profiles: segments has no row; there is nothing to profile")
     if not (is_integer(n_samples) and n_samples >= 2):
         raise InputError(f"segment_profiles: n_samples must be an integer >= 2, got {n_samples!r}")
     check_smooth(smooth)

@@ -191,7 +191,7 @@ def test_unusable_segments_are_marked_not_dropped():
         (lambda f: f, lambda s: s.assign(side="C"), {}, "'side' must be A or B"),
         (lambda f: f, lambda s: s.assign(t_end=s["t_start"]), {}, r"t_start < t_end; rows \[0, 1"),
         (lambda f: f, lambda s: s, {"n_samples": 1}, "n_samples must be an integer >= 2"),
-        (lambda f: f, lambda s: s, {"dims": ("x", "w")}, "dims must be distinct names"),
+        (lambda f: f, lambda s: s, {"dims": ("x", "w")}, "dims: expected distinct names"),
         (lambda f: f, lambda s: s, {"smooth": ("savgol", 0.1)}, "smooth must be None"),
         (
             lambda f: pd.concat([f, f.iloc[[5]]]),

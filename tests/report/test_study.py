@@ -144,24 +144,10 @@ def test_log_without_disc_reports_movements_and_says_why(tmp_path):
     """A hands-only log (another tabletop task): every disc-dependent section says why,
     and velocity profiles still come from speed-segmented movements."""
     import re
-    import shutil
-    from pathlib import Path
 
-    from papa_analysis.importers import import_wide
+    from tests.conftest import hands_only_dataset
 
-    root = Path(__file__).resolve().parents[2]
-    for f in (root / "tests/importers/data/unity").iterdir():
-        shutil.copy(f, tmp_path / f.name)
-    text = (root / "examples/mappings/unity.toml").read_text()
-    text = text.replace("../../tests/importers/data/unity/participants.csv", "participants.csv")
-    for section in (
-        r"\[points\.disc\]\n(?:[a-z] = .*\n)+",
-        r"\[holder\]\n(?:.*\n)+?\n",
-        r"\[trials\.[a-z_]+\]\n(?:.*\n)+?\n",
-    ):
-        text = re.sub(section, "", text)
-    (tmp_path / "map.toml").write_text(text)
-    ds = import_wide(sorted(tmp_path.glob("pickplace_*.csv")), tmp_path / "map.toml")
+    ds = hands_only_dataset(tmp_path)
     path = save_dataset(ds, tmp_path / "no-disc")
     result = report_dataset(path, tmp_path / "r", progress=False, jobs=1)
     md = (result.out / "report.md").read_text()
