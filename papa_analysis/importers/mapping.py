@@ -10,6 +10,7 @@ from __future__ import annotations
 import difflib
 import re
 import tomllib
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, NoReturn
@@ -28,6 +29,13 @@ TIME_UNITS: dict[str, float] = {"s": 1.0, "ms": 1e-3}
 LENGTH_UNITS: dict[str, float] = {"m": 1.0, "cm": 0.01, "mm": 0.001}
 #: Ids a mapping must say how to find.
 ID_FIELDS: tuple[str, ...] = ("session", "block", "trial", "actor_A", "actor_B", "condition")
+#: Ids a mapping may leave out (a one-person task has no actor on side B).
+OPTIONAL_IDS: frozenset[str] = frozenset({"actor_B"})
+#: Log formats ``[file] format`` reads: delimited text, or a motion-capture export whose
+#: reader (``importers.mocap``) names columns ``<marker>/X``, ``/Y``, ``/Z`` beside ``Time``.
+FORMATS: tuple[str, ...] = ("csv", "motive", "vicon", "c3d")
+#: What ``[time] duplicates`` does with a repeated time stamp within a trial.
+DUPLICATE_POLICIES: tuple[str, ...] = ("error", "keep-first", "keep-last")
 #: Ids that are integers (block and trial numbers).
 INTEGER_IDS: frozenset[str] = frozenset({"block", "trial"})
 #: Point names of the task (any other point is ``extra_<name>``).
@@ -37,11 +45,11 @@ FROM_DISC_TRACK: frozenset[str] = frozenset({"disc_x", "disc_y", "release_x", "r
 
 SECTIONS = {
     "dataset": {"name", "nominal_rate_hz", "practice_blocks", "check_ranges"},
-    "file": {"delimiter", "comment"},
-    "time": {"column", "unit"},
+    "file": {"delimiter", "comment", "decimal", "format", "join"},
+    "time": {"column", "unit", "rate_hz", "restarts", "duplicates"},
     "ids": set(ID_FIELDS),
     "points": None,
-    "transform": {"units", "x", "y", "z", "origin", "scale"},
+    "transform": {"units", "x", "y", "z", "origin", "scale", "logger_handedness"},
     "holder": {"column", "A", "B", "none"},
     "trials": None,
     "participants": {"file", "columns", "values", "length_unit"},
@@ -105,12 +113,23 @@ class Source:
 
 @dataclass(frozen=True)
 class PointColumns:
-    """Logged columns of one tracked point (``z`` None for 2-D loggers)."""
+    """Logged columns of one tracked point (``z`` None for 2-D loggers).
+
+    ``file`` (a regular expression on file names) says the point is logged in files of its
+    own; ``occluded`` names a column and the text in it that marks a lost sample.
+    """
 
     name: str
     x: str
     y: str
     z: str | None = None
+    file: re.Pattern[str] | None = None
+    occluded: tuple[str, tuple[str, ...]] | None = None
+
+    @property
+    def coordinates(self) -> list[str]:
+        """The logged coordinate columns, x, y and (when logged) z."""
+        return [c for c in (self.x, self.y, self.z) if c]
 
 
 @dataclass(frozen=True)
@@ -131,6 +150,19 @@ class Transform:
     origin: tuple[float, float, float] = (0.0, 0.0, 0.0)
     units: str = "m"
     scale: float = 1.0
+    logger_handedness: str | None = None
+
+    @property
+    def handedness(self) -> str:
+        """``"right"`` when the axes keep a frame's handedness, ``"left"`` when they mirror it.
+
+        The table frame is right-handed, so a right-handed logger needs a mapping that keeps
+        handedness and a left-handed one (Unity) a mapping that mirrors it.
+        """
+        matrix = np.zeros((3, 3))
+        for k, (axis, sign) in enumerate(self.axes):
+            matrix[k, axis] = sign
+        return "right" if np.linalg.det(matrix) > 0 else "left"
 
     @property
     def factor(self) -> float:
@@ -192,7 +224,7 @@ class Mapping:
 
     path: Path
     name: str
-    time_column: str
+    time_column: str | None
     time_unit: str
     ids: dict[str, Source]
     points: tuple[PointColumns, ...]
@@ -206,13 +238,33 @@ class Mapping:
     nominal_rate_hz: float | None = None
     geometry: TaskGeometry = field(default_factory=TaskGeometry)
     check_ranges: bool = True
+    decimal: str = "."
+    format: str = "csv"
+    join: str = "row"
+    rate_hz: float | None = None
+    restarts: bool = False
+    duplicates: str = "error"
 
-    def columns(self) -> list[str]:
-        """Every log column the mapping reads, without repeats, in mapping order."""
-        cols = [self.time_column]
+    def own_points(self) -> tuple[PointColumns, ...]:
+        """Points logged in files of their own (``[points.<name>] file``)."""
+        return tuple(p for p in self.points if p.file is not None)
+
+    def primary_pattern(self) -> re.Pattern[str] | None:
+        """The ``file`` pattern of the files holding ids and time; None: files no point claims.
+
+        When every point has files of its own, the first point's files are the primary ones.
+        """
+        if all(p.file is not None for p in self.points):
+            return self.points[0].file
+        return None
+
+    def columns(self, points: Sequence[PointColumns] | None = None) -> list[str]:
+        """Every column a primary file is read for (all points' by default), in mapping order."""
+        chosen = self.points if points is None else points
+        cols = [self.time_column] if self.time_column else []
         cols += [s.column for s in self.ids.values() if s.column]
-        for p in self.points:
-            cols += [c for c in (p.x, p.y, p.z) if c]
+        for p in chosen:
+            cols += p.coordinates + ([p.occluded[0]] if p.occluded else [])
         if self.holder:
             cols.append(self.holder.column)
         cols += [f.column for f in self.trial_fields if f.column]
@@ -220,9 +272,9 @@ class Mapping:
 
     def numeric_columns(self) -> list[str]:
         """Columns read as numbers: time and coordinates."""
-        cols = [self.time_column]
+        cols = [self.time_column] if self.time_column else []
         for p in self.points:
-            cols += [c for c in (p.x, p.y, p.z) if c]
+            cols += p.coordinates
         return list(dict.fromkeys(cols))
 
     def where(self, column: str) -> str:
@@ -236,6 +288,8 @@ class Mapping:
             for axis in ("x", "y", "z"):
                 if getattr(p, axis) == column:
                     return f"[points.{p.name}] {axis}"
+            if p.occluded and p.occluded[0] == column:
+                return f"[points.{p.name}] occluded"
         if self.holder and self.holder.column == column:
             return "[holder] column"
         for f in self.trial_fields:
@@ -313,9 +367,10 @@ def parse_mapping(data: dict[str, Any], path: Path) -> Mapping:
     """
     ctx = _Context(path)
     ctx.keys(data, set(SECTIONS), "the top level")
-    time = ctx.section(data, "time", required=True)
     dataset = ctx.section(data, "dataset", required=True)
     file = ctx.section(data, "file")
+    fmt = _choice(ctx, file, "format", "[file]", FORMATS)
+    time = ctx.section(data, "time")
     transform = _transform(ctx, ctx.section(data, "transform"))
     name = ctx.string(dataset, "name", "[dataset]", required=True)
     rate = dataset.get("nominal_rate_hz")
@@ -333,22 +388,46 @@ def parse_mapping(data: dict[str, Any], path: Path) -> Mapping:
             f"[time] unit must be one of {sorted(TIME_UNITS)}, got {unit!r}"
             f"{closest(unit, TIME_UNITS)}"
         )
+    time_rate = time.get("rate_hz")
+    if time_rate is not None and not (is_finite_number(time_rate) and time_rate > 0):
+        ctx.fail(f"[time] rate_hz must be a positive number, got {time_rate!r}")
+    time_column = ctx.string(time, "column", "[time]")
+    if time_column is None and time_rate is None:
+        if fmt == "csv":
+            ctx.fail(
+                "[time] needs column (the time stamp column) or rate_hz (for a log without "
+                "one: time = row / rate)"
+            )
+        time_column = "Time"  # the motion-capture readers give every file a Time column
+    restarts = time.get("restarts", False)
+    if restarts not in (False, "trial"):
+        ctx.fail(
+            f'[time] restarts must be "trial" (a clock that restarts every trial), got {restarts!r}'
+        )
     delimiter = ctx.string(file, "delimiter", "[file]") or ","
     if len(delimiter) != 1:
         ctx.fail(f"[file] delimiter must be one character, got {delimiter!r}")
     comment = ctx.string(file, "comment", "[file]")
     if comment is not None and len(comment) != 1:
         ctx.fail(f"[file] comment must be one character, got {comment!r}")
+    decimal = ctx.string(file, "decimal", "[file]") or "."
+    if decimal not in (".", ","):
+        ctx.fail(f'[file] decimal must be "." or ",", got {decimal!r}')
+    if decimal == delimiter:
+        ctx.fail(
+            f"[file] decimal and delimiter are both {decimal!r}: a log with decimal commas "
+            'separates its fields with ";" or a tab (set [file] delimiter = ";")'
+        )
     geometry = TaskGeometry()
     if "geometry" in data:
         geometry = TaskGeometry.from_dict(data["geometry"], where=f"{path}: [geometry]")
     return Mapping(
         path=path,
         name=name,
-        time_column=ctx.string(time, "column", "[time]", required=True),
+        time_column=time_column,
         time_unit=unit,
         ids=_ids(ctx, ctx.section(data, "ids", required=True)),
-        points=_points(ctx, ctx.section(data, "points", required=True)),
+        points=_points(ctx, ctx.section(data, "points", required=True), fmt),
         transform=transform,
         participants=_participants(ctx, ctx.section(data, "participants", required=True)),
         trial_fields=_trial_fields(ctx, ctx.section(data, "trials")),
@@ -359,7 +438,26 @@ def parse_mapping(data: dict[str, Any], path: Path) -> Mapping:
         nominal_rate_hz=float(rate) if rate is not None else None,
         geometry=geometry,
         check_ranges=check,
+        decimal=decimal,
+        format=fmt,
+        join=_choice(ctx, file, "join", "[file]", ("row", "time")),
+        rate_hz=float(time_rate) if time_rate is not None else None,
+        restarts=restarts == "trial",
+        duplicates=_choice(ctx, time, "duplicates", "[time]", DUPLICATE_POLICIES),
     )
+
+
+def _choice(
+    ctx: _Context, table: dict[str, Any], key: str, where: str, allowed: tuple[str, ...]
+) -> str:
+    """``table[key]``, one of ``allowed``; the first is the default."""
+    value = table.get(key, allowed[0])
+    if value not in allowed:
+        ctx.fail(
+            f"{where} {key} must be one of {list(allowed)}, got {value!r}"
+            f"{closest(str(value), allowed)}"
+        )
+    return value
 
 
 class _Context:
@@ -405,13 +503,15 @@ class _Context:
         return value
 
 
-def _pattern(ctx: _Context, text: Any, where: str) -> re.Pattern[str]:
+def _pattern(ctx: _Context, text: Any, where: str, groups: int = 1) -> re.Pattern[str]:
     if not isinstance(text, str):
         ctx.fail(f"{where} filename must be a regular expression string, got {text!r}")
     try:
         compiled = re.compile(text)
     except re.error as exc:
         ctx.fail(f"{where} filename {text!r} is not a valid regular expression: {exc}")
+    if groups == 0:
+        return compiled
     if compiled.groups != 1:
         ctx.fail(
             f"{where} filename {text!r} must have exactly one group (...) around the value, "
@@ -451,31 +551,61 @@ def _source(ctx: _Context, spec: Any, where: str, integer: bool) -> Source:
 
 
 def _ids(ctx: _Context, table: dict[str, Any]) -> dict[str, Source]:
-    missing = [k for k in ID_FIELDS if k not in table]
+    missing = [k for k in ID_FIELDS if k not in table and k not in OPTIONAL_IDS]
     if missing:
         ctx.fail(f"[ids] lacks {missing}; each needs a column, a filename pattern or a value")
-    return {k: _source(ctx, table[k], f"[ids] {k}", k in INTEGER_IDS) for k in ID_FIELDS}
+    return {
+        k: _source(ctx, table[k], f"[ids] {k}", k in INTEGER_IDS) for k in ID_FIELDS if k in table
+    }
 
 
-def _points(ctx: _Context, table: dict[str, Any]) -> tuple[PointColumns, ...]:
+def _points(ctx: _Context, table: dict[str, Any], fmt: str) -> tuple[PointColumns, ...]:
     pattern = re.compile(table_schema("frames").field("point").pattern or ".*")
     out = []
     for name, spec in table.items():
+        where = f"[points.{name}]"
         if not pattern.fullmatch(name):
             ctx.fail(
-                f"[points.{name}]: {name!r} is not a tracked point name; use hand_A, hand_B, "
+                f"{where}: {name!r} is not a tracked point name; use hand_A, hand_B, "
                 f"disc, head_A, head_B or extra_<name>{closest(name, KNOWN_POINTS)}"
             )
         if not isinstance(spec, dict):
-            ctx.fail(f"[points.{name}] must be a table with x, y (and z) column names")
-        ctx.keys(spec, {"x", "y", "z"}, f"[points.{name}]")
-        cols = {}
-        for axis in ("x", "y", "z"):
-            cols[axis] = ctx.string(spec, axis, f"[points.{name}]", required=axis != "z")
-        out.append(PointColumns(name, cols["x"], cols["y"], cols["z"]))
+            ctx.fail(f"{where} must be a table with x, y (and z) column names")
+        ctx.keys(spec, {"x", "y", "z", "marker", "file", "occluded"}, where)
+        marker = ctx.string(spec, "marker", where)
+        if marker is not None:
+            if fmt == "csv" or {"x", "y", "z"} & set(spec):
+                ctx.fail(
+                    f"{where} marker names a marker or rigid body of a motion-capture export "
+                    '([file] format = "motive", "vicon" or "c3d"), instead of x, y, z columns'
+                )
+            cols = {axis: f"{marker}/{axis.upper()}" for axis in ("x", "y", "z")}
+        else:
+            cols = {a: ctx.string(spec, a, where, required=a != "z") for a in ("x", "y", "z")}
+        file = _pattern(ctx, spec["file"], where, groups=0) if "file" in spec else None
+        out.append(
+            PointColumns(name, cols["x"], cols["y"], cols["z"], file, _occluded(ctx, spec, where))
+        )
     if not out:
         ctx.fail("[points] names no tracked point")
     return tuple(out)
+
+
+def _occluded(
+    ctx: _Context, spec: dict[str, Any], where: str
+) -> tuple[str, tuple[str, ...]] | None:
+    """``occluded = { column = "...", when = ["1", ...] }``: the flag column and its values."""
+    if "occluded" not in spec:
+        return None
+    flag = spec["occluded"]
+    if not (isinstance(flag, dict) and set(flag) == {"column", "when"}):
+        ctx.fail(
+            f'{where} occluded must be a table {{ column = "...", when = "..." }} (the flag '
+            f"column and the text, or list of texts, that marks a lost sample), got {flag!r}"
+        )
+    column = ctx.string(flag, "column", f"{where} occluded", required=True)
+    assert column is not None
+    return column, tuple(_side_values(ctx, flag["when"], f"{where} occluded when"))
 
 
 _AXIS = re.compile(r"^([+-]?)([xyz])$")
@@ -515,11 +645,18 @@ def _transform(ctx: _Context, table: dict[str, Any]) -> Transform:
     scale = table.get("scale", 1.0)
     if not (is_finite_number(scale) and scale > 0):
         ctx.fail(f"[transform] scale must be a positive number, got {scale!r}")
+    handedness = table.get("logger_handedness")
+    if handedness not in (None, "left", "right"):
+        ctx.fail(
+            f'[transform] logger_handedness must be "left" (Unity) or "right" (most motion '
+            f"capture), got {handedness!r}"
+        )
     return Transform(
         axes=tuple(axes),
         origin=tuple(float(v) for v in origin),
         units=units,
         scale=float(scale),
+        logger_handedness=handedness,
     )
 
 

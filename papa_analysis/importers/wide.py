@@ -2,8 +2,11 @@
 
 Every file is checked against the mapping before anything is built, and every problem names
 the file: unknown columns (with the closest names), values that do not parse, coordinates
-that only make sense in another unit, repeated time stamps. Nothing is written: the result
-is an in-memory :class:`~papa_analysis.io.Dataset` (``papa import`` saves it).
+that only make sense in another unit, time stamps that repeat or go backwards. Nothing is
+written: the result is an in-memory :class:`~papa_analysis.io.Dataset` (``papa import``
+saves it). What the import changed or found odd (dropped repeated samples, clock offsets,
+plausibility warnings) is in ``meta.provenance`` and each warning is also issued as an
+:class:`ImportCheckWarning`.
 """
 
 from __future__ import annotations
@@ -11,7 +14,9 @@ from __future__ import annotations
 import hashlib
 import os
 import re
+import warnings
 from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -20,15 +25,19 @@ import pandas as pd
 
 from papa_analysis import __version__
 from papa_analysis.errors import InputError
+from papa_analysis.importers.files import Recording, group_files, read_log
 from papa_analysis.importers.mapping import (
     INTEGER_IDS,
     LENGTH_UNITS,
     Mapping,
+    PointColumns,
     Source,
     TrialField,
     closest,
     read_mapping,
 )
+from papa_analysis.importers.plausibility import ImportCheckWarning, mapping_warnings
+from papa_analysis.importers.timing import clock_offsets, order_rows, raw_time
 from papa_analysis.io.dataset import Dataset, DatasetMeta
 from papa_analysis.io.paths import as_path
 from papa_analysis.schema import table_schema
@@ -39,8 +48,7 @@ RANGE_MARGIN_M = 0.5
 MAX_HEIGHT_M = 0.5
 #: Smallest plausible extent (m) of the tracked points' positions on the table over a log.
 MIN_SPREAD_M = 0.05
-#: Text read as a missing number.
-MISSING_TEXT = ("", "NA", "NaN", "nan", "null", "NULL", "None")
+TRIAL_KEY = ["session_id", "block", "trial"]
 
 
 def import_wide(files: Sequence[str | Path], mapping: Mapping | str | Path) -> Dataset:
@@ -49,7 +57,9 @@ def import_wide(files: Sequence[str | Path], mapping: Mapping | str | Path) -> D
     Parameters
     ----------
     files : sequence of str or Path
-        The log files (delimited text, a header row, one row per frame).
+        The log files (delimited text with a header row, one row per frame, or the
+        motion-capture exports ``[file] format`` names). Points logged in files of their own
+        (``[points.<name>] file``) are joined to their recording's primary file.
     mapping : Mapping, str or Path
         A parsed mapping or the path of its TOML file (see ``docs/importing.md``).
 
@@ -59,15 +69,17 @@ def import_wide(files: Sequence[str | Path], mapping: Mapping | str | Path) -> D
         Participants (from the mapping's participants file, the actors only), sessions,
         blocks, trials (colour, appearance and any mapped event columns; ``disc_x/disc_y``
         and ``release_x/release_y`` from the disc's track) and frames in the table frame
-        (metres, seconds). ``meta.provenance`` records the mapping and every file with its
-        SHA-256. Validate with :func:`papa_analysis.io.validate_tables` or save with
+        (metres, seconds on each block's clock). ``meta.provenance`` records the mapping,
+        every file with its SHA-256, ``clock_offsets`` (per trial, with ``[time] restarts``),
+        ``dropped`` (repeated time stamps) and ``warnings`` (plausibility after mapping).
+        Validate with :func:`papa_analysis.io.validate_tables` or save with
         :func:`papa_analysis.io.save_dataset`.
 
     Raises
     ------
     InputError
         On any mapping or file problem (see the module docstring); the message names the
-        file, the column or key and the offending value.
+        file, the column or key, the rows and the offending values.
 
     Examples
     --------
@@ -83,44 +95,61 @@ def import_wide(files: Sequence[str | Path], mapping: Mapping | str | Path) -> D
     paths = [as_path(f, "log file") for f in files]
     if not paths:
         raise InputError("import_wide: no log files given")
-    frames, trials, ids, hashes = [], [], [], []
-    for path in paths:
-        table = _read(path, m)
-        key_ids = _ids(table, path, m)
-        f = _frames(table, key_ids, path, m)
-        frames.append(f)
-        trials.append(_trials(table, key_ids, f, path, m))
-        ids.append(key_ids.assign(_file=path.name))
-        hashes.append({"name": path.name, "sha256": _sha256(path)})
-    frames_df = pd.concat(frames, ignore_index=True)
-    trials_df = pd.concat(trials, ignore_index=True)
-    _unique_keys(trials_df, ["session_id", "block", "trial"], "trial", "trials", paths)
-    ids_df = pd.concat(ids, ignore_index=True)
+    built = [_recording(r, m) for r in group_files(paths, m)]
+    trials_df = pd.concat([b.trials for b in built], ignore_index=True)
+    ids_df = pd.concat([b.ids for b in built], ignore_index=True)
+    _trials_once(trials_df, [b.recording.primary for b in built])
+    frames_df = pd.concat([b.frames for b in built], ignore_index=True)
+    offsets = _block_clock(frames_df, trials_df, [b.recording.primary for b in built], m)
     sessions, blocks = _sessions_blocks(ids_df, m)
-    participants = _participants(m, sorted(set(blocks["actor_A"]) | set(blocks["actor_B"])))
+    actors = set(blocks["actor_A"]) | set(blocks["actor_B"].dropna())
+    participants = _participants(m, sorted(actors))
+    frames_df = frames_df.sort_values(
+        ["session_id", "block", "trial", "point", "time"], kind="stable"
+    ).reset_index(drop=True)
+    nominal = m.nominal_rate_hz or m.rate_hz or _measured_rate(frames_df)
+    named = trials_df.assign(_file=trials_df["_file"].map(lambda f: Path(f).name))
+    found = mapping_warnings(frames_df, named, m, nominal)
+    for message in found:
+        warnings.warn(message, ImportCheckWarning, stacklevel=2)
+    provenance: dict[str, Any] = {
+        "importer": "papa_analysis.importers.wide",
+        "papa_analysis_version": __version__,
+        "mapping": {"name": m.path.name, "sha256": _sha256(m.path)},
+        "files": [{"name": p.name, "sha256": _sha256(p)} for p in paths],
+    }
+    dropped = [b.note for b in built if b.note]
+    if dropped:
+        provenance["dropped"] = dropped
+    if m.restarts:
+        provenance["clock_offsets"] = offsets
+    if found:
+        provenance["warnings"] = found
     meta = DatasetMeta(
         name=m.name,
         geometry=m.geometry,
-        nominal_rate_hz=m.nominal_rate_hz or _measured_rate(frames_df),
-        evenly_spaced=False,
+        nominal_rate_hz=nominal,
+        evenly_spaced=m.rate_hz is not None and m.time_column is None,
         simulated=False,
-        provenance={
-            "importer": "papa_analysis.importers.wide",
-            "papa_analysis_version": __version__,
-            "mapping": {"name": m.path.name, "sha256": _sha256(m.path)},
-            "files": hashes,
-        },
+        provenance=provenance,
     )
     return Dataset(
         participants=participants,
         sessions=sessions,
         blocks=blocks,
-        trials=trials_df,
-        frames=frames_df.sort_values(
-            ["session_id", "block", "trial", "point", "time"], kind="stable"
-        ).reset_index(drop=True),
+        trials=trials_df.drop(columns="_file"),
+        frames=frames_df,
         meta=meta,
     )
+
+
+@dataclass(frozen=True)
+class _Built:
+    recording: Recording
+    ids: pd.DataFrame
+    frames: pd.DataFrame
+    trials: pd.DataFrame
+    note: str
 
 
 def _sha256(path: Path) -> str:
@@ -131,57 +160,165 @@ def _sha256(path: Path) -> str:
     return digest.hexdigest()
 
 
-def _read(path: Path, m: Mapping) -> pd.DataFrame:
-    """The mapped columns of one log: numbers as float64, everything else as text."""
-    if not path.is_file():
-        raise InputError(f"log file {path} does not exist")
-    options: dict[str, Any] = {"sep": m.delimiter, "comment": m.comment}
-    try:
-        header = pd.read_csv(path, nrows=0, **options)
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
-        raise InputError(f"{path}: cannot read the header row: {exc}") from None
-    present = [str(c) for c in header.columns]
-    for column in m.columns():
-        if column not in present:
-            shown = present if len(present) <= 12 else [*present[:12], "..."]
+def _point_columns(p: PointColumns) -> list[str]:
+    return p.coordinates + ([p.occluded[0]] if p.occluded else [])
+
+
+def _recording(rec: Recording, m: Mapping) -> _Built:
+    """Frames, trials and ids of one recording (times still on the logger's clock)."""
+    in_primary = [p for p in m.points if p.name not in rec.points]
+    table = read_log(rec.primary, m, m.columns(in_primary))
+    own = {}
+    for name, path in rec.points.items():
+        p = next(q for q in m.points if q.name == name)
+        cols = _point_columns(p)
+        if m.join == "time" and m.time_column:
+            cols = [m.time_column, *cols]
+        own[name] = read_log(path, m, list(dict.fromkeys(cols)))
+        if m.join == "row" and len(own[name]) != len(table):
             raise InputError(
-                f"{path}: column {column!r} named by {m.where(column)} of mapping {m.path} is "
-                f"not in the file{closest(column, present)}; the file's columns are {shown}"
+                f"{path}: {len(own[name])} rows, but {rec.primary} has {len(table)}; files "
+                'joined on the row ([file] join = "row") need one row per frame each (set '
+                'join = "time" to match them on their time stamps)'
             )
-    numeric = m.numeric_columns()
-    text = [c for c in m.columns() if c not in numeric]
-    try:
-        table = pd.read_csv(
-            path,
-            usecols=m.columns(),
-            dtype={**dict.fromkeys(numeric, "float64"), **dict.fromkeys(text, str)},
-            keep_default_na=False,
-            na_values={c: list(MISSING_TEXT) for c in numeric},
-            **options,
+    ids = _ids(table, rec.primary, m)
+    time = raw_time(table, rec.primary, m)
+    trial = ids.groupby(TRIAL_KEY, sort=True).ngroup().to_numpy()
+    shared = [p.name for p in in_primary]
+    if m.join == "row":
+        shared += list(rec.points)
+    keep, note = order_rows(time, trial, rec.primary, m, ", ".join(shared) or "ids")
+    notes = [note] if note else []
+    table, ids, time, trial = table[keep], ids[keep], time[keep], trial[keep]
+    holder = _holder(table, rec.primary, m)
+    ids_array = ids.reset_index(drop=True)
+    tracks = []
+    for p in m.points:
+        if p.name in rec.points and m.join == "time":
+            source, path = own[p.name], rec.points[p.name]
+            t = raw_time(source, path, m)
+            rows = _nearest(time, t)
+            keep_p, note_p = order_rows(t, trial[rows], path, m, p.name)
+            notes += [note_p] if note_p else []
+            source, t, rows = source[keep_p], t[keep_p], rows[keep_p]
+        elif p.name in rec.points:
+            source, path = own[p.name][keep], rec.points[p.name]
+            t, rows = time, np.arange(time.size)
+        else:
+            source, path, t, rows = table, rec.primary, time, np.arange(time.size)
+        tracks.append(_Track(p.name, _positions(source, p, path, m), t, rows))
+    if m.check_ranges:
+        _check_ranges(rec.primary, m, [(tr.name, tr.xyz) for tr in tracks])
+    frames = pd.concat([tr.frame(ids_array, holder) for tr in tracks], ignore_index=True)
+    disc = next((tr for tr in tracks if tr.name == "disc"), None)
+    trials = _trials(table, ids_array, time, trial, disc, rec.primary, m)
+    return _Built(
+        rec,
+        ids_array.assign(_file=rec.primary.name),
+        frames,
+        trials.assign(_file=str(rec.primary)),
+        "; ".join(notes),
+    )
+
+
+@dataclass(frozen=True)
+class _Track:
+    """One point's samples: table-frame positions, times and the primary row of each."""
+
+    name: str
+    xyz: np.ndarray
+    time: np.ndarray
+    rows: np.ndarray
+
+    def frame(self, ids: pd.DataFrame, holder: np.ndarray) -> pd.DataFrame:
+        n = self.time.size
+        return pd.DataFrame(
+            {
+                "session_id": ids["session_id"].to_numpy()[self.rows],
+                "block": ids["block"].to_numpy()[self.rows],
+                "trial": ids["trial"].to_numpy()[self.rows],
+                "time": self.time,
+                "point": np.full(n, self.name, dtype=object),
+                "x": self.xyz[:, 0],
+                "y": self.xyz[:, 1],
+                "z": self.xyz[:, 2],
+                "holder": holder[self.rows],
+            }
         )
-    except ValueError as exc:
-        _bad_number(path, m, numeric, options)
-        raise InputError(f"{path}: cannot read the file: {exc}") from None
-    except (pd.errors.ParserError, UnicodeDecodeError) as exc:
-        raise InputError(f"{path}: cannot read the file: {exc}") from None
-    if table.empty:
-        raise InputError(f"{path}: the file has a header but no rows")
-    return table
 
 
-def _bad_number(path: Path, m: Mapping, numeric: list[str], options: dict[str, Any]) -> None:
-    """Raise an error naming the first value of a numeric column that is not a number."""
-    raw = pd.read_csv(path, usecols=numeric, dtype=str, keep_default_na=False, **options)
-    for column in numeric:
-        values = raw[column].str.strip()
-        parsed = pd.to_numeric(values.where(~values.isin(MISSING_TEXT)), errors="coerce")
-        bad = np.flatnonzero(parsed.isna().to_numpy() & ~values.isin(MISSING_TEXT).to_numpy())
-        if bad.size:
-            row = int(bad[0])
-            raise InputError(
-                f"{path}: column {column!r} ({m.where(column)}) row {row + 1} holds "
-                f"{raw[column].iloc[row]!r}, not a number ({bad.size} such row(s))"
-            )
+def _nearest(reference: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """For each time in ``t``, the row of ``reference`` (in file order) nearest in time."""
+    order = np.argsort(reference, kind="stable")
+    ref = reference[order]
+    right = np.clip(np.searchsorted(ref, t), 0, ref.size - 1)
+    left = np.clip(right - 1, 0, ref.size - 1)
+    pick = np.where(np.abs(ref[left] - t) <= np.abs(ref[right] - t), left, right)
+    return order[pick]
+
+
+def _positions(source: pd.DataFrame, p: PointColumns, path: Path, m: Mapping) -> np.ndarray:
+    """Table-frame positions of one point; occluded samples missing."""
+    logged = np.column_stack(
+        [
+            source[c].to_numpy(dtype="float64") if c else np.full(len(source), np.nan)
+            for c in (p.x, p.y, p.z)
+        ]
+    )
+    xyz = m.transform.apply(logged)
+    if p.occluded is not None:
+        column, when = p.occluded
+        flag = source[column].astype(str).str.strip().isin(when).to_numpy()
+        xyz[flag] = np.nan
+    return xyz
+
+
+def _block_clock(
+    frames: pd.DataFrame, trials: pd.DataFrame, primaries: list[Path], m: Mapping
+) -> list[dict[str, Any]]:
+    """Put every trial on its block's clock (in place); the offsets added, per trial."""
+    time = frames["time"].to_numpy()
+    grouped = frames.groupby(TRIAL_KEY, sort=True)
+    spans = grouped["time"].agg(t_min="min", t_max="max").reset_index()
+    step = (
+        frames.sort_values([*TRIAL_KEY, "point", "time"])
+        .groupby(TRIAL_KEY)["time"]
+        .apply(lambda t: float(np.median(np.diff(t.to_numpy()))) if t.size > 1 else 0.0)
+    )
+    spans["step"] = np.maximum(step.to_numpy(), 0.0)
+    files = trials.set_index(TRIAL_KEY)["_file"].reindex(pd.MultiIndex.from_frame(spans[TRIAL_KEY]))
+    offsets = clock_offsets(spans, files.reset_index(drop=True), m)
+    if not m.restarts:
+        return []
+    frame_key = pd.MultiIndex.from_frame(frames[TRIAL_KEY])
+    frames["time"] = time + offsets.reindex(frame_key).to_numpy()
+    trial_key = pd.MultiIndex.from_frame(trials[TRIAL_KEY])
+    shift = offsets.reindex(trial_key).to_numpy()
+    schema = table_schema("trials")
+    for f in schema.fields:
+        if f.unit == "s" and f.name in trials.columns:
+            trials[f.name] = pd.to_numeric(trials[f.name]).to_numpy(dtype="float64") + shift
+    return [
+        {"session_id": str(k[0]), "block": int(k[1]), "trial": int(k[2]), "offset_s": float(v)}
+        for k, v in offsets.items()
+    ]
+
+
+def _trials_once(trials: pd.DataFrame, primaries: list[Path]) -> None:
+    """Each trial in one file only; otherwise name every trial found twice and both files."""
+    dup = trials.duplicated(TRIAL_KEY, keep=False)
+    if not dup.any():
+        return
+    seen = trials[dup].groupby(TRIAL_KEY, sort=True)["_file"].apply(list)
+    shown = [
+        f"session {k[0]} block {int(k[1])} trial {int(k[2])} in {' and '.join(v)}"
+        for k, v in list(seen.items())[:10]
+    ]
+    raise InputError(
+        f"{len(seen)} trial(s) found in more than one file: {'; '.join(shown)}"
+        f"{'; ...' if len(seen) > 10 else ''} (a file given twice, or a session id the "
+        "mapping reads wrongly)"
+    )
 
 
 def _distinct(table: pd.DataFrame, src: Source, path: Path, m: Mapping) -> tuple[np.ndarray, list]:
@@ -239,53 +376,6 @@ def _ids(table: pd.DataFrame, path: Path, m: Mapping) -> pd.DataFrame:
                     )
             out[name] = np.asarray([str(v) for v in values], dtype=object)[codes]
     return pd.DataFrame(out).rename(columns={"session": "session_id"})
-
-
-def _frames(table: pd.DataFrame, ids: pd.DataFrame, path: Path, m: Mapping) -> pd.DataFrame:
-    time = table[m.time_column].to_numpy(dtype="float64") * _time_factor(m)
-    if np.isnan(time).any():
-        row = int(np.flatnonzero(np.isnan(time))[0]) + 1
-        raise InputError(f"{path}: time column {m.time_column!r} is empty in row {row}")
-    holder = _holder(table, path, m)
-    parts = []
-    for p in m.points:
-        logged = np.column_stack(
-            [
-                table[c].to_numpy(dtype="float64") if c else np.full(len(table), np.nan)
-                for c in (p.x, p.y, p.z)
-            ]
-        )
-        parts.append((p.name, m.transform.apply(logged)))
-    if m.check_ranges:
-        _check_ranges(path, m, parts)
-    n = len(table)
-    frames = pd.concat(
-        [
-            pd.DataFrame(
-                {
-                    "session_id": ids["session_id"].to_numpy(),
-                    "block": ids["block"].to_numpy(),
-                    "trial": ids["trial"].to_numpy(),
-                    "time": time,
-                    "point": np.full(n, name, dtype=object),
-                    "x": xyz[:, 0],
-                    "y": xyz[:, 1],
-                    "z": xyz[:, 2],
-                    "holder": holder,
-                }
-            )
-            for name, xyz in parts
-        ],
-        ignore_index=True,
-    )
-    _unique_keys(
-        frames, ["session_id", "block", "trial", "point", "time"], "sample", "frames", [path]
-    )
-    return frames
-
-
-def _time_factor(m: Mapping) -> float:
-    return {"s": 1.0, "ms": 1e-3}[m.time_unit]
 
 
 def _holder(table: pd.DataFrame, path: Path, m: Mapping) -> np.ndarray:
@@ -361,30 +451,38 @@ def _check_ranges(path: Path, m: Mapping, parts: list[tuple[str, np.ndarray]]) -
 
 
 def _trials(
-    table: pd.DataFrame, ids: pd.DataFrame, frames: pd.DataFrame, path: Path, m: Mapping
+    table: pd.DataFrame,
+    ids: pd.DataFrame,
+    time: np.ndarray,
+    codes: np.ndarray,
+    disc: _Track | None,
+    path: Path,
+    m: Mapping,
 ) -> pd.DataFrame:
-    """One row per trial of a log, every mapped column computed for all trials at once."""
-    keys = ["session_id", "block", "trial"]
-    time = table[m.time_column].to_numpy(dtype="float64") * _time_factor(m)
-    grouped = ids.groupby(keys, sort=True)
-    codes = grouped.ngroup().to_numpy()
-    out = grouped.size().reset_index()[keys]
+    """One row per trial of a log, every mapped column computed for all trials at once.
+
+    ``codes`` numbers each row's trial in sorted key order; the disc's track carries its own
+    times, its rows' trials are those of the primary rows it was matched to.
+    """
+    out = ids.drop_duplicates(TRIAL_KEY).sort_values(TRIAL_KEY)[TRIAL_KEY].reset_index(drop=True)
     n = len(out)
     schema = table_schema("trials")
     for spec in m.trial_fields:
         out[spec.name] = _trial_column(table, time, codes, n, spec, out, path, schema)
-    disc = frames[frames["point"].to_numpy() == "disc"]
-    # frames hold each point's rows in the log's row order, so disc rows align with codes
-    disc_xy = disc[["x", "y"]].to_numpy() if len(disc) else None
+    if disc is not None and disc.time.size:
+        disc_xy, disc_t, disc_codes = disc.xyz[:, :2], disc.time, codes[disc.rows]
+    else:
+        disc_xy, disc_t, disc_codes = None, time, codes
     if "appear_time" not in out.columns:
         first = pd.Series(time).groupby(codes).min().to_numpy()
-        seen = _disc_time_at(disc_xy, time, codes, np.full(n, -np.inf))
+        seen = _disc_time_at(disc_xy, disc_t, disc_codes, np.full(n, -np.inf))
         out["appear_time"] = np.where(np.isfinite(seen), seen, first)
-    at = _disc_rows_at(disc_xy, time, codes, out["appear_time"].to_numpy(dtype="float64"))
+    appear = out["appear_time"].to_numpy(dtype="float64")
+    at = _disc_rows_at(disc_xy, disc_t, disc_codes, appear)
     out["disc_x"], out["disc_y"] = _rows_xy(disc_xy, at)
     if "release_time" in out.columns:
         release = pd.to_numeric(out["release_time"], errors="coerce").to_numpy(dtype="float64")
-        at = _disc_rows_at(disc_xy, time, codes, release)
+        at = _disc_rows_at(disc_xy, disc_t, disc_codes, release)
         out["release_x"], out["release_y"] = _rows_xy(disc_xy, at)
     order = [f for f in schema.field_names if f in out.columns]
     return out[order]
@@ -498,20 +596,9 @@ def _typed(
     return result
 
 
-def _unique_keys(
-    table: pd.DataFrame, keys: list[str], what: str, name: str, paths: list[Path]
-) -> None:
-    dup = table.duplicated(keys)
-    if dup.any():
-        first = dict(zip(keys, table.loc[dup, keys].iloc[0].tolist(), strict=True))
-        where = paths[0] if len(paths) == 1 else "the log files"
-        raise InputError(
-            f"{where}: the {what} {first} occurs more than once in the imported {name} "
-            "(a repeated time stamp, or the same trial in two files)"
-        )
-
-
 def _sessions_blocks(ids: pd.DataFrame, m: Mapping) -> tuple[pd.DataFrame, pd.DataFrame]:
+    if "actor_B" not in ids.columns:
+        ids = ids.assign(actor_B=None)  # a one-person task
     checks = (
         (["session_id"], "condition", "session"),
         (["session_id", "block"], "actor_A", "block"),
@@ -521,7 +608,7 @@ def _sessions_blocks(ids: pd.DataFrame, m: Mapping) -> tuple[pd.DataFrame, pd.Da
         counts = ids.groupby(cols)[col].nunique()
         if (counts > 1).any():
             key = counts.index[counts.to_numpy() > 1][0]
-            key = key if isinstance(key, tuple) else (key,)
+            key = tuple(_plain(k) for k in (key if isinstance(key, tuple) else (key,)))
             mask = (ids[cols] == pd.Series(key, index=cols)).all(axis=1).to_numpy()
             seen = sorted(ids.loc[mask, col].astype(str).unique())
             raise InputError(
@@ -633,3 +720,8 @@ def _measured_rate(frames: pd.DataFrame) -> float:
             "[dataset] nominal_rate_hz"
         )
     return round(1.0 / float(steps.median()), 1)
+
+
+def _plain(value: Any) -> Any:
+    """A numpy scalar as the Python value it holds (messages show ``3``, not ``np.int64(3)``)."""
+    return value.item() if isinstance(value, np.generic) else value

@@ -53,8 +53,8 @@ def test_transform_round_trip_and_units():
             lambda d: d.update(point={}),
             r"unknown key 'point' in the top level \(closest: 'points'\)",
         ),
-        (lambda d: d.pop("time"), r"section \[time\] is missing"),
-        (lambda d: d["time"].pop("column"), r"\[time\] column is missing"),
+        (lambda d: d.pop("time"), r"\[time\] needs column \(the time stamp column\) or rate_hz"),
+        (lambda d: d["time"].pop("column"), r"\[time\] needs column .* or rate_hz"),
         (
             lambda d: d["time"].update(colum="T"),
             r"unknown key 'colum' in \[time\] \(closest: 'column'\)",

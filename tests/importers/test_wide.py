@@ -154,7 +154,7 @@ def test_bad_numbers_and_empty_times(lab):
     cells[9], cells[0] = "1.0", ""
     lines[3] = ",".join(cells)
     log.write_text("\n".join(lines) + "\n")
-    with pytest.raises(InputError, match=r"time column 'Time' is empty in row 3"):
+    with pytest.raises(InputError, match=r"time column 'Time' is empty in 1 row\(s\): 3$"):
         _run(lab, [log])
 
 
@@ -163,11 +163,18 @@ def test_repeated_time_stamps(lab):
     lines = log.read_text().splitlines()
     log.write_text("\n".join([*lines, lines[-1]]) + "\n")
     with pytest.raises(
-        InputError, match=r"S02_2019-03-14.csv: the sample .* occurs more than once"
+        InputError,
+        match=r"S02_2019-03-14.csv: 1 repeated time stamp\(s\) within a trial \(hand_A, hand_B, "
+        r"disc\): row 341 repeats 5.63808 s of row 340; rows 341. Set \[time\] duplicates",
     ):
         _run(lab, [log])
-    with pytest.raises(InputError, match="the same trial in two files"):
-        _run(lab, [lab / "pickplace_S01_2019-03-14.csv"] * 2)
+    s01 = lab / "pickplace_S01_2019-03-14.csv"
+    with pytest.raises(
+        InputError,
+        match=r"4 trial\(s\) found in more than one file: session S01 block 1 trial 1 in "
+        rf"{re.escape(str(s01))} and {re.escape(str(s01))};",
+    ):
+        _run(lab, [s01] * 2)
 
 
 def test_file_name_pattern_must_match(lab):
