@@ -57,11 +57,11 @@ def group_files(paths: list[Path], m: Mapping) -> list[Recording]:
     members: dict[str, dict[str, Path]] = {}
     for path in paths:
         hits = [p for p in own if p.file is not None and p.file.search(path.name)]
-        if len(hits) > 1:
+        if len({p.file.pattern for p in hits if p.file}) > 1:
             raise InputError(
-                f"{path}: the file name matches the file patterns of "
-                f"{[f'[points.{p.name}]' for p in hits]} in mapping {m.path}; each file "
-                "holds one point's samples"
+                f"{path}: the file name matches the different file patterns of "
+                f"{[f'[points.{p.name}]' for p in hits]} in mapping {m.path}; points logged "
+                "in the same files need the same pattern"
             )
         if not hits:
             if primary_pattern is not None:
@@ -71,17 +71,17 @@ def group_files(paths: list[Path], m: Mapping) -> list[Recording]:
                 )
             primaries[_recording_key(path.name, None)] = path
             continue
-        point = hits[0]
-        assert point.file is not None
-        key = _recording_key(path.name, point.file)
-        if point.file is primary_pattern:
+        pattern = hits[0].file
+        assert pattern is not None
+        key = _recording_key(path.name, pattern)
+        if primary_pattern is not None and pattern.pattern == primary_pattern.pattern:
             primaries[key] = path
         else:
-            members.setdefault(key, {})[point.name] = path
+            members.setdefault(key, {}).update({p.name: path for p in hits})
     recordings = []
     for key, primary in primaries.items():
         found = members.pop(key, {})
-        lacking = [p.name for p in own if p.file is not primary_pattern and p.name not in found]
+        lacking = [p.name for p in _secondary(m) if p.name not in found]
         if lacking:
             raise InputError(
                 f"{primary}: no file for point(s) {lacking} of this recording ({key!r}); "
@@ -94,6 +94,16 @@ def group_files(paths: list[Path], m: Mapping) -> list[Recording]:
             "(the file with its ids and time) among the files given"
         )
     return recordings
+
+
+def _secondary(m: Mapping) -> list:
+    """Points logged in files other than the primary ones."""
+    primary = m.primary_pattern()
+    return [
+        p
+        for p in m.own_points()
+        if primary is None or p.file is None or p.file.pattern != primary.pattern
+    ]
 
 
 def _recording_key(name: str, pattern: re.Pattern[str] | None) -> str:

@@ -252,7 +252,8 @@ class Mapping:
     def primary_pattern(self) -> re.Pattern[str] | None:
         """The ``file`` pattern of the files holding ids and time; None: files no point claims.
 
-        When every point has files of its own, the first point's files are the primary ones.
+        When every point has files of its own, the first point's files are the primary ones
+        (with every point whose pattern is the same).
         """
         if all(p.file is not None for p in self.points):
             return self.points[0].file

@@ -169,15 +169,15 @@ def _recording(rec: Recording, m: Mapping) -> _Built:
     in_primary = [p for p in m.points if p.name not in rec.points]
     table = read_log(rec.primary, m, m.columns(in_primary))
     own = {}
-    for name, path in rec.points.items():
-        p = next(q for q in m.points if q.name == name)
-        cols = _point_columns(p)
+    for path in dict.fromkeys(rec.points.values()):
+        held = [p for p in m.points if rec.points.get(p.name) == path]
+        cols = [c for p in held for c in _point_columns(p)]
         if m.join == "time" and m.time_column:
             cols = [m.time_column, *cols]
-        own[name] = read_log(path, m, list(dict.fromkeys(cols)))
-        if m.join == "row" and len(own[name]) != len(table):
+        own[path] = read_log(path, m, list(dict.fromkeys(cols)))
+        if m.join == "row" and len(own[path]) != len(table):
             raise InputError(
-                f"{path}: {len(own[name])} rows, but {rec.primary} has {len(table)}; files "
+                f"{path}: {len(own[path])} rows, but {rec.primary} has {len(table)}; files "
                 'joined on the row ([file] join = "row") need one row per frame each (set '
                 'join = "time" to match them on their time stamps)'
             )
@@ -195,14 +195,16 @@ def _recording(rec: Recording, m: Mapping) -> _Built:
     tracks = []
     for p in m.points:
         if p.name in rec.points and m.join == "time":
-            source, path = own[p.name], rec.points[p.name]
+            path = rec.points[p.name]
+            source = own[path]
             t = raw_time(source, path, m)
             rows = _nearest(time, t)
             keep_p, note_p = order_rows(t, trial[rows], path, m, p.name)
             notes += [note_p] if note_p else []
             source, t, rows = source[keep_p], t[keep_p], rows[keep_p]
         elif p.name in rec.points:
-            source, path = own[p.name][keep], rec.points[p.name]
+            path = rec.points[p.name]
+            source = own[path][keep]
             t, rows = time, np.arange(time.size)
         else:
             source, path, t, rows = table, rec.primary, time, np.arange(time.size)
