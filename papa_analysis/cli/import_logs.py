@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import argparse
+import sys
+import warnings
 
 from papa_analysis.cli._common import add_command
 from papa_analysis.errors import InputError
@@ -44,9 +46,18 @@ def run(args: argparse.Namespace) -> int:
 
     check_target(args.out, overwrite=args.overwrite, flag="--overwrite")
     from papa_analysis.importers import import_bids, import_wide
+    from papa_analysis.importers.plausibility import ImportCheckWarning
     from papa_analysis.io import save_dataset
 
-    dataset = import_bids(args.files[0]) if args.bids else import_wide(args.files, args.mapping)
+    with warnings.catch_warnings():
+        # printed below from the provenance, each once, after the import's own messages
+        warnings.simplefilter("ignore", ImportCheckWarning)
+        dataset = import_bids(args.files[0]) if args.bids else import_wide(args.files, args.mapping)
+    provenance = dataset.meta.provenance
+    for note in provenance.get("dropped", []):
+        print(f"papa import: note: {note}", file=sys.stderr)
+    for message in provenance.get("warnings", []):
+        print(f"papa import: warning: {message}", file=sys.stderr)
     out = save_dataset(dataset, args.out, format=args.format, overwrite=args.overwrite)
     print(
         f"imported {len(args.files)} file(s): {len(dataset.sessions)} session(s), "

@@ -37,6 +37,8 @@ class DatasetSummary:
         interval between consecutive time stamps of a trial and point.
     nominal_rate_hz : float
         The rate the metadata declares.
+    session_rates_hz : pandas.Series
+        Each session's measured rate (the spread ``papa info`` prints), by ``session_id``.
     """
 
     name: str
@@ -46,6 +48,21 @@ class DatasetSummary:
     duration_s: float
     median_rate_hz: float
     nominal_rate_hz: float
+    session_rates_hz: pd.Series
+
+    def rate_spread(self) -> str:
+        """``"68.2 to 71.5 Hz over 12 sessions (quartiles 69.0, 70.8)"``, or one session's."""
+        rates = self.session_rates_hz.dropna()
+        if len(rates) < 2:
+            return "one session" if len(rates) else "no session with two samples"
+        q1, q3 = np.quantile(rates, [0.25, 0.75])
+        low, high = rates.min(), rates.max()
+        if round(low, 1) == round(high, 1):
+            return f"{low:.1f} Hz in each of {len(rates)} sessions"
+        return (
+            f"{low:.1f} to {high:.1f} Hz over {len(rates)} sessions, slowest {rates.idxmin()}, "
+            f"fastest {rates.idxmax()} (quartiles {q1:.1f}, {q3:.1f})"
+        )
 
     def to_text(self) -> str:
         """Human-readable multi-line summary."""
@@ -63,6 +80,7 @@ class DatasetSummary:
             f"duration: {self.duration_s:,.1f} s ({minutes:,.1f} min) of frames",
             f"sampling: {self.median_rate_hz:.1f} Hz median measured, "
             f"{self.nominal_rate_hz:g} Hz nominal",
+            f"  measured per session: {self.rate_spread()}",
         ]
         return "\n".join(lines)
 
@@ -147,4 +165,5 @@ def _summary(
         duration,
         rate,
         meta.nominal_rate_hz,
+        per_session,
     )
