@@ -38,9 +38,9 @@ def read_mocap(path: Path, fmt: str) -> tuple[pd.DataFrame, str | None]:
 
     Examples
     --------
-    >>> table, unit = read_mocap(Path("tests/importers/data/mocap/reach_S01_B1.c3d"), "c3d")
+    >>> table, unit = read_mocap(Path("tests/importers/data/mocap/S02_B1_T01.c3d"), "c3d")
     >>> unit, list(table.columns[:3])
-    ('mm', ['Frame', 'Time', 'RHand/X'])
+    ('mm', ['Frame', 'Time', 'RHandA/X'])
     """
     readers = {"motive": _read_motive, "vicon": _read_vicon, "c3d": _read_c3d}
     return readers[fmt](path)
@@ -73,7 +73,8 @@ def _read_c3d(path: Path) -> tuple[pd.DataFrame, str | None]:
             for number, frame_points, _analog in reader.read_frames(copy=True):
                 numbers.append(number)
                 points.append(frame_points)
-    except (OSError, ValueError, KeyError, AttributeError, TypeError, EOFError) as exc:
+    except (OSError, ValueError, KeyError, AttributeError, TypeError, AssertionError) as exc:
+        # the reader checks a file's layout with assert
         raise InputError(f"{path}: not a readable C3D file: {exc}") from None
     if not points:
         raise InputError(f"{path}: the C3D file holds no frames")
