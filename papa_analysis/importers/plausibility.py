@@ -15,6 +15,8 @@ an error, since each can be a lab's real design, but each names every file it co
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import pandas as pd
 
@@ -70,15 +72,51 @@ def mapping_warnings(
     out = _handedness(m)
     if frames.empty:
         return out
-    files = trial_files[[*TRIAL_KEY, "_file"]].astype({"session_id": str})
-    frames = frames.astype({"session_id": str}).merge(files, on=TRIAL_KEY, how="left")
-    starts = _starts(frames)
+    tracks = _Tracks.of(frames, trial_files)
+    starts = tracks.starts()
     out += _sides(starts, m)
     out += _rest_heights(starts)
     if m.time_column is not None:
-        out += _rates(frames, nominal_rate_hz)
-    out += _repeats(frames)
+        out += _rates(tracks, nominal_rate_hz)
+    out += _repeats(tracks)
     return out
+
+
+@dataclass(frozen=True)
+class _Tracks:
+    """The frames cut into tracks (one trial and point each, contiguous, in time order)."""
+
+    frames: pd.DataFrame
+    code: np.ndarray  # each row's track
+    first: np.ndarray  # each track's first row
+    file: np.ndarray  # each track's primary file
+    point: np.ndarray  # each track's point
+
+    @classmethod
+    def of(cls, frames: pd.DataFrame, trial_files: pd.DataFrame) -> _Tracks:
+        trial = frames.groupby(TRIAL_KEY, sort=True, observed=True).ngroup().to_numpy()
+        point, _ = pd.factorize(frames["point"])
+        new = np.ones(len(frames), dtype=bool)
+        new[1:] = (trial[1:] != trial[:-1]) | (point[1:] != point[:-1])
+        first = np.flatnonzero(new)
+        files = trial_files.sort_values(TRIAL_KEY)["_file"].to_numpy(dtype=object)
+        return cls(
+            frames,
+            np.cumsum(new) - 1,
+            first,
+            files[trial[first]],
+            frames["point"].astype(str).to_numpy()[first],
+        )
+
+    def starts(self) -> pd.DataFrame:
+        """Each hand's first valid sample of each trial: where it rests."""
+        xy = self.frames[["x", "y"]].to_numpy(dtype="float64")
+        valid = np.isfinite(xy).all(axis=1) & np.isin(self.point, ["hand_A", "hand_B"])[self.code]
+        tracks, at = np.unique(self.code[valid], return_index=True)
+        rows = np.flatnonzero(valid)[at]
+        out = self.frames.iloc[rows][[*TRIAL_KEY, "point", "x", "y", "z"]].reset_index(drop=True)
+        out["point"] = self.point[tracks]
+        return out.assign(_file=self.file[tracks])
 
 
 def _files(values: pd.Series | np.ndarray) -> str:
@@ -101,13 +139,6 @@ def _handedness(m: Mapping) -> list[str]:
         f"{t.logger_handedness}-handed, so the table comes out mirror-imaged (sides or the "
         "targets' order reversed): swap two axes or flip one axis's sign"
     ]
-
-
-def _starts(frames: pd.DataFrame) -> pd.DataFrame:
-    """Each hand's first valid sample of each trial: where it rests."""
-    hands = frames[frames["point"].isin(["hand_A", "hand_B"]).to_numpy()]
-    valid = hands[np.isfinite(hands[["x", "y"]].to_numpy(dtype="float64")).all(axis=1)]
-    return valid.groupby([*TRIAL_KEY, "point"], sort=False, observed=True).first().reset_index()
 
 
 def _sides(starts: pd.DataFrame, m: Mapping) -> list[str]:
@@ -162,33 +193,29 @@ def _rest_heights(starts: pd.DataFrame) -> list[str]:
     ]
 
 
-def _steps(frames: pd.DataFrame) -> pd.DataFrame:
-    """Consecutive sample intervals with their trial, point, file and position in the trial."""
-    group = frames.groupby([*TRIAL_KEY, "point"], sort=False, observed=True)
-    dt = group["time"].diff()
-    rank = group.cumcount()
-    size = group["time"].transform("size")
-    return frames.assign(dt=dt, half=rank >= size / 2)[dt.notna().to_numpy()]
-
-
-def _rates(frames: pd.DataFrame, nominal: float) -> list[str]:
-    steps = _steps(frames)
-    steps = steps[steps["dt"] > 0]
-    if steps.empty:
+def _rates(tracks: _Tracks, nominal: float) -> list[str]:
+    time = tracks.frames["time"].to_numpy(dtype="float64")
+    inside = np.ones(time.size, dtype=bool)
+    inside[tracks.first] = False
+    dt = np.diff(time, prepend=np.nan)
+    ok = inside & (dt > 0)
+    if not ok.any():
         return []
+    code = tracks.code[ok]
+    rank = (np.arange(time.size) - tracks.first[tracks.code])[ok]
+    size = np.bincount(tracks.code, minlength=tracks.first.size)[code]
+    steps = pd.DataFrame({"track": code, "dt": dt[ok], "late": rank >= size / 2})
     out = []
-    by_trial = steps.groupby([*TRIAL_KEY, "point", "_file"], observed=True)["dt"].median()
-    rate = 1.0 / by_trial
+    rate = 1.0 / steps.groupby("track")["dt"].median()
     off = rate[np.abs(rate - nominal) > RATE_TOLERANCE * nominal]
     if len(off):
         out.append(
             f"{len(off)} trial track(s) are sampled at {off.min():.3g} to {off.max():.3g} Hz, "
             f"more than {RATE_TOLERANCE:.0%} from the nominal {nominal:g} Hz, in "
-            f"{_files(off.index.get_level_values('_file'))}: check [time] unit or rate_hz and "
+            f"{_files(tracks.file[off.index])}: check [time] unit or rate_hz and "
             "[dataset] nominal_rate_hz"
         )
-    halves = steps.groupby([*TRIAL_KEY, "point", "_file", "half"], observed=True)["dt"].median()
-    halves = halves.unstack("half").dropna()
+    halves = steps.groupby(["track", "late"])["dt"].median().unstack("late").dropna()
     if {False, True} <= set(halves.columns):
         first, second = halves[False], halves[True]
         change = np.abs(second - first) > RATE_TOLERANCE * np.minimum(first, second)
@@ -197,26 +224,33 @@ def _rates(frames: pd.DataFrame, nominal: float) -> list[str]:
             out.append(
                 f"the sampling rate changes within {int(change.sum())} trial track(s) (e.g. "
                 f"from {1 / changed[False].iloc[0]:.3g} to {1 / changed[True].iloc[0]:.3g} "
-                f"Hz between its halves), in {_files(changed.index.get_level_values('_file'))}"
+                f"Hz between its halves), in {_files(tracks.file[changed.index])}"
             )
     return out
 
 
-def _repeats(frames: pd.DataFrame) -> list[str]:
-    frames = frames[frames["point"].astype(str).str.startswith("hand_").to_numpy()]
-    xyz = frames[["x", "y", "z"]].to_numpy(dtype="float64")
-    same_track = np.zeros(len(frames), dtype=bool)
-    codes = frames.groupby([*TRIAL_KEY, "point"], sort=False, observed=True).ngroup().to_numpy()
-    same_track[1:] = codes[1:] == codes[:-1]
+def _repeats(tracks: _Tracks) -> list[str]:
+    """Hands whose samples repeat the previous position exactly (NaN equal to NaN)."""
+    xyz = tracks.frames[["x", "y", "z"]].to_numpy(dtype="float64")
+    inside = np.ones(len(xyz), dtype=bool)
+    inside[tracks.first] = False
     finite = np.isfinite(xyz[:, :2]).all(axis=1)
-    repeat = np.zeros(len(frames), dtype=bool)
-    with np.errstate(invalid="ignore"):
-        equal = (xyz[1:] == xyz[:-1]) | (np.isnan(xyz[1:]) & np.isnan(xyz[:-1]))
-    repeat[1:] = same_track[1:] & finite[1:] & finite[:-1] & equal.all(axis=1)
-    counted = pd.DataFrame(
-        {"point": frames["point"].astype(str), "_file": frames["_file"], "repeat": repeat}
-    )[same_track & finite]
-    share = counted.groupby(["point", "_file"])["repeat"].mean()
+    counted = inside & finite & np.roll(finite, 1)
+    equal = np.zeros(len(xyz), dtype=bool)
+    same = (xyz[1:] == xyz[:-1]) | (np.isnan(xyz[1:]) & np.isnan(xyz[:-1]))
+    equal[1:] = same.all(axis=1)
+    n = tracks.first.size
+    per_track = pd.DataFrame(
+        {
+            "point": tracks.point,
+            "_file": tracks.file,
+            "counted": np.bincount(tracks.code[counted], minlength=n),
+            "repeat": np.bincount(tracks.code[counted & equal], minlength=n),
+        }
+    )
+    per_track = per_track[per_track["point"].str.startswith("hand_")]
+    totals = per_track.groupby(["point", "_file"])[["counted", "repeat"]].sum()
+    share = totals["repeat"] / totals["counted"].where(totals["counted"] > 0)
     odd = share[share > MAX_REPEATED]
     out = []
     for point, part in odd.groupby(level="point"):

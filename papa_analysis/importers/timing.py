@@ -93,10 +93,10 @@ def clock_offsets(spans: pd.DataFrame, files: pd.Series, m: Mapping) -> pd.Serie
     """Seconds to add to each trial's times so that a block's trials follow one another.
 
     ``spans`` has ``session_id, block, trial, t_min, t_max, step`` (step: the trial's median
-    sample interval); ``files`` the file of each row. Without ``[time] restarts`` the offsets
-    are 0 and a trial starting before its predecessor ended is an error.
+    sample interval), sorted by trial; ``files`` the file of each row. Without ``[time]
+    restarts`` the offsets are 0 and a trial starting before its predecessor ended is an
+    error.
     """
-    spans = spans.sort_values(["session_id", "block", "trial"]).reset_index(drop=True)
     offsets = np.zeros(len(spans))
     prev = None
     for i, row in enumerate(spans.itertuples(index=False)):

@@ -100,7 +100,7 @@ def import_wide(files: Sequence[str | Path], mapping: Mapping | str | Path) -> D
     ids_df = pd.concat([b.ids for b in built], ignore_index=True)
     _trials_once(trials_df, [b.recording.primary for b in built])
     frames_df = pd.concat([b.frames for b in built], ignore_index=True)
-    offsets = _block_clock(frames_df, trials_df, [b.recording.primary for b in built], m)
+    offsets = _block_clock(frames_df, trials_df, m)
     sessions, blocks = _sessions_blocks(ids_df, m)
     actors = set(blocks["actor_A"]) | set(blocks["actor_B"].dropna())
     participants = _participants(m, sorted(actors))
@@ -211,7 +211,8 @@ def _recording(rec: Recording, m: Mapping) -> _Built:
         tracks.append(_Track(p.name, _positions(source, p, path, m), t, rows))
     if m.check_ranges:
         _check_ranges(rec.primary, m, [(tr.name, tr.xyz) for tr in tracks])
-    frames = pd.concat([tr.frame(ids_array, holder) for tr in tracks], ignore_index=True)
+    names = [p.name for p in m.points]
+    frames = pd.concat([tr.frame(ids_array, holder, names) for tr in tracks], ignore_index=True)
     disc = next((tr for tr in tracks if tr.name == "disc"), None)
     trials = _trials(table, ids_array, time, trial, disc, rec.primary, m)
     return _Built(
@@ -232,19 +233,22 @@ class _Track:
     time: np.ndarray
     rows: np.ndarray
 
-    def frame(self, ids: pd.DataFrame, holder: np.ndarray) -> pd.DataFrame:
-        n = self.time.size
+    def frame(self, ids: pd.DataFrame, holder: pd.Categorical, points: list[str]) -> pd.DataFrame:
+        """The track's frames rows; text columns are categoricals (no per-row strings)."""
+        session = pd.Categorical(ids["session_id"])
         return pd.DataFrame(
             {
-                "session_id": ids["session_id"].to_numpy()[self.rows],
+                "session_id": session.take(self.rows),
                 "block": ids["block"].to_numpy()[self.rows],
                 "trial": ids["trial"].to_numpy()[self.rows],
                 "time": self.time,
-                "point": np.full(n, self.name, dtype=object),
+                "point": pd.Categorical.from_codes(
+                    np.full(self.time.size, points.index(self.name), dtype=np.int16), points
+                ),
                 "x": self.xyz[:, 0],
                 "y": self.xyz[:, 1],
                 "z": self.xyz[:, 2],
-                "holder": holder[self.rows],
+                "holder": holder.take(self.rows),
             }
         )
 
@@ -275,29 +279,26 @@ def _positions(source: pd.DataFrame, p: PointColumns, path: Path, m: Mapping) ->
     return xyz
 
 
-def _block_clock(
-    frames: pd.DataFrame, trials: pd.DataFrame, primaries: list[Path], m: Mapping
-) -> list[dict[str, Any]]:
+def _block_clock(frames: pd.DataFrame, trials: pd.DataFrame, m: Mapping) -> list[dict[str, Any]]:
     """Put every trial on its block's clock (in place); the offsets added, per trial."""
     time = frames["time"].to_numpy()
     grouped = frames.groupby(TRIAL_KEY, sort=True)
     spans = grouped["time"].agg(t_min="min", t_max="max").reset_index()
-    step = (
-        frames.sort_values([*TRIAL_KEY, "point", "time"])
-        .groupby(TRIAL_KEY)["time"]
-        .apply(lambda t: float(np.median(np.diff(t.to_numpy()))) if t.size > 1 else 0.0)
-    )
-    spans["step"] = np.maximum(step.to_numpy(), 0.0)
+    # each point's rows are contiguous and in time order (order_rows checked them)
+    trial = grouped.ngroup().to_numpy()
+    point, _ = pd.factorize(frames["point"])
+    step = np.diff(time, prepend=np.nan)
+    step[1:][(trial[1:] != trial[:-1]) | (point[1:] != point[:-1])] = np.nan
+    median = pd.Series(step).groupby(trial).median().reindex(range(len(spans)))
+    spans["step"] = median.fillna(0.0).to_numpy()
     files = trials.set_index(TRIAL_KEY)["_file"].reindex(pd.MultiIndex.from_frame(spans[TRIAL_KEY]))
     offsets = clock_offsets(spans, files.reset_index(drop=True), m)
     if not m.restarts:
         return []
-    frame_key = pd.MultiIndex.from_frame(frames[TRIAL_KEY])
-    frames["time"] = time + offsets.reindex(frame_key).to_numpy()
+    frames["time"] = time + offsets.to_numpy()[trial]
     trial_key = pd.MultiIndex.from_frame(trials[TRIAL_KEY])
     shift = offsets.reindex(trial_key).to_numpy()
-    schema = table_schema("trials")
-    for f in schema.fields:
+    for f in table_schema("trials").fields:
         if f.unit == "s" and f.name in trials.columns:
             trials[f.name] = pd.to_numeric(trials[f.name]).to_numpy(dtype="float64") + shift
     return [
@@ -380,10 +381,11 @@ def _ids(table: pd.DataFrame, path: Path, m: Mapping) -> pd.DataFrame:
     return pd.DataFrame(out).rename(columns={"session": "session_id"})
 
 
-def _holder(table: pd.DataFrame, path: Path, m: Mapping) -> np.ndarray:
+def _holder(table: pd.DataFrame, path: Path, m: Mapping) -> pd.Categorical:
+    """Who holds the disc on each row: A, B or missing."""
     n = len(table)
     if m.holder is None:
-        return np.full(n, None, dtype=object)
+        return pd.Categorical.from_codes(np.full(n, -1, dtype=np.int8), ["A", "B"])
     codes, uniques = pd.factorize(table[m.holder.column], use_na_sentinel=False)
     values = [str(u).strip() for u in uniques]
     unknown = sorted(set(values) - set(m.holder.values))
@@ -392,7 +394,9 @@ def _holder(table: pd.DataFrame, path: Path, m: Mapping) -> np.ndarray:
             f"{path}: [holder] column {m.holder.column!r} holds {unknown[:5]} that the "
             f"mapping does not assign to A, B or none (known: {sorted(m.holder.values)})"
         )
-    return np.asarray([m.holder.values[v] for v in values], dtype=object)[codes]
+    side = {"A": 0, "B": 1, None: -1}
+    per_value = np.asarray([side[m.holder.values[v]] for v in values], dtype=np.int8)
+    return pd.Categorical.from_codes(per_value[codes], ["A", "B"])
 
 
 def _check_ranges(path: Path, m: Mapping, parts: list[tuple[str, np.ndarray]]) -> None:
