@@ -67,8 +67,51 @@ def test_events_reports_agreement(tmp_path, capsys):
     assert "... and 2 more" in said
 
 
-@pytest.mark.parametrize("command", ["import", "events"])
+@pytest.mark.parametrize("command", ["import", "events", "export"])
 def test_help_has_an_example(command, capsys):
     with pytest.raises(SystemExit):
         main([command, "--help"])
     assert "example:" in capsys.readouterr().out
+
+
+def test_export_bids_then_import_it_back(tmp_path, capsys):
+    bids = tmp_path / "bids"
+    assert main(["export", str(EXAMPLE), "--bids", "--out", str(bids)]) == 0
+    said = capsys.readouterr().out
+    assert (
+        f"exported 2 session(s), 4 recording(s) (one per block), 4,800 frame rows -> {bids}" in said
+    )
+    assert main(["export", str(EXAMPLE), "--bids", "--out", str(bids)]) == 1
+    assert "exists" in capsys.readouterr().err
+    back = tmp_path / "back"
+    assert main(["import", "--bids", "--out", str(back), str(bids)]) == 0
+    assert load_dataset(back).frames.equals(load_dataset(EXAMPLE).frames)
+
+
+def test_import_prints_what_it_dropped_and_its_warnings(tmp_path, capsys):
+    logs = tmp_path / "logs"
+    logs.mkdir()
+    for f in (ROOT / "tests" / "importers" / "data" / "unity2p").iterdir():
+        shutil.copy(f, logs / f.name)
+    log = logs / "table_S01_A.csv"
+    lines = log.read_text().splitlines()
+    log.write_text("\n".join([*lines, lines[-1]]) + "\n")
+    mapping = tmp_path / "map.toml"
+    text = (ROOT / "examples" / "mappings" / "unity2p.toml").read_text()
+    text = text.replace(
+        "../../tests/importers/data/unity2p/participants.csv", str(logs / "participants.csv")
+    )
+    text = text.replace('column = "Time"', 'column = "Time"\nduplicates = "keep-last"')
+    mapping.write_text(text.replace("nominal_rate_hz = 72", "nominal_rate_hz = 50"))
+    files = [str(logs / "table_S01_A.csv"), str(logs / "table_S01_B.csv")]
+    assert main(["import", "--mapping", str(mapping), "--out", str(tmp_path / "out"), *files]) == 0
+    err = capsys.readouterr().err
+    n = len(lines) - 1
+    assert (
+        "papa import: note: table_S01_A.csv: dropped 1 row(s) repeating a time stamp "
+        f"(keep-last): rows {n}"
+    ) in err
+    assert (
+        "papa import: warning: 6 trial track(s) are sampled at 72 to 72 Hz, more than 20% from "
+        "the nominal 50 Hz"
+    ) in err

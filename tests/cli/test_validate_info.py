@@ -33,6 +33,26 @@ def test_info_prints_summary(capsys):
     out = capsys.readouterr().out
     assert "frames" in out and "4,800 rows" in out
     assert "HAI-informed" in out and "70.0 Hz median measured" in out
+    assert "measured per session: 70.0 Hz in each of 2 sessions" in out
+
+
+def test_info_shows_the_spread_of_session_rates(tmp_path, capsys):
+    from dataclasses import replace
+
+    from papa_analysis.io import load_dataset, save_dataset
+
+    ds = load_dataset(EXAMPLE)
+    slow = ds.frames["session_id"].astype(str) == "S02"
+    frames = ds.frames.copy()
+    frames.loc[slow, "time"] = frames.loc[slow, "time"] * 1.25  # logged at 56 Hz
+    trials = ds.trials.copy()
+    late = trials["session_id"].astype(str) == "S02"
+    for col in ("appear_time", "pickup_time", "release_time", "receive_time", "place_time"):
+        trials.loc[late, col] = trials.loc[late, col] * 1.25
+    out = save_dataset(replace(ds, frames=frames, trials=trials), tmp_path / "mixed")
+    assert main(["info", str(out)]) == 0
+    said = capsys.readouterr().out
+    assert "measured per session: 56.0 to 70.0 Hz over 2 sessions, slowest S02, fastest S01" in said
 
 
 def test_info_on_invalid_dataset_is_one_clear_error(tmp_path, capsys):
