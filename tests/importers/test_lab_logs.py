@@ -365,3 +365,16 @@ def test_messages_show_plain_values(copy):
         import_wide(_logs("unity", folder), folder / "map.toml")
     assert "{'session_id': 'S01', 'block': 1}" in str(info.value)
     assert "np." not in str(info.value)
+
+
+def test_a_frame_column_with_a_rate_gives_the_time(copy):
+    folder = copy("vicon")
+    _edit(
+        folder / "map.toml",
+        'restarts = "trial"',
+        'column = "Frame"\nrate_hz = 50\nrestarts = "trial"',
+    )
+    ds = import_wide(_logs("vicon", folder), folder / "map.toml")
+    hand = ds.frames[(ds.frames["point"] == "hand_A") & (ds.frames["trial"] == 1)]
+    assert hand["time"].iloc[0] == pytest.approx(1 / 50)  # Vicon counts frames from 1
+    assert np.diff(hand["time"].to_numpy()) == pytest.approx(1 / 50)

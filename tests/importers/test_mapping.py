@@ -121,6 +121,35 @@ def test_transform_round_trip_and_units():
         ),
         (lambda d: d["participants"].update(length_unit="ft"), "length_unit must be one of"),
         (lambda d: d.update(geometry={"table_length": 2}), r"lab.toml: \[geometry\]: unknown keys"),
+        (lambda d: d["file"].update(format="trc"), r"\[file\] format must be one of \['csv'"),
+        (
+            lambda d: d["file"].update(join="index"),
+            r"\[file\] join must be one of \['row', 'time'\]",
+        ),
+        (lambda d: d["file"].update(decimal=";"), r'\[file\] decimal must be "." or ","'),
+        (
+            lambda d: d["file"].update(decimal=","),
+            r'decimal and delimiter are both \',\': .*set \[file\] delimiter = ";"',
+        ),
+        (lambda d: d["time"].update(rate_hz=0), r"\[time\] rate_hz must be a positive number"),
+        (lambda d: d["time"].update(restarts="block"), r'\[time\] restarts must be "trial"'),
+        (
+            lambda d: d["time"].update(duplicates="first"),
+            r"\[time\] duplicates must be one of \['error', 'keep-first', 'keep-last'\]",
+        ),
+        (
+            lambda d: d["transform"].update(logger_handedness="up"),
+            r'logger_handedness must be "left" \(Unity\) or "right"',
+        ),
+        (
+            lambda d: d["points"]["disc"].update(marker="Disc"),
+            r"\[points.disc\] marker names a marker or rigid body of a motion-capture export",
+        ),
+        (
+            lambda d: d["points"]["disc"].update(occluded="Lost"),
+            r"\[points.disc\] occluded must be a table \{ column = ",
+        ),
+        (lambda d: d["points"]["disc"].update(file="(["), r"not a valid regular expression"),
     ],
 )
 def test_mapping_errors_name_the_file_and_key(change, match):
@@ -136,3 +165,20 @@ def test_unreadable_mapping_files(tmp_path):
     bad.write_text("[time\ncolumn = 'x'\n")
     with pytest.raises(InputError, match=r"bad.toml is not valid TOML"):
         read_mapping(bad)
+
+
+def test_new_keys_of_a_mapping():
+    m = read_mapping(ROOT / "examples" / "mappings" / "optical.toml")
+    assert m.time_column is None and m.rate_hz == 120 and m.restarts and m.join == "row"
+    assert [p.file.pattern for p in m.points] == ["_P1RHand", "_P2RHand", "_Disc"]
+    assert m.points[0].occluded == ("Occluded", ("1",))
+    assert m.primary_pattern() is m.points[0].file
+    m = read_mapping(ROOT / "examples" / "mappings" / "vicon.toml")
+    assert m.format == "vicon" and m.time_column == "Time"
+    assert m.points[0].coordinates == ["Sub1:RFIN/X", "Sub1:RFIN/Y", "Sub1:RFIN/Z"]
+    # Unity swaps y and z (mirrors); the optical mapping keeps the axes
+    assert read_mapping(UNITY).transform.handedness == "left"
+    assert read_mapping(ROOT / "examples" / "mappings" / "optical.toml").transform.handedness == (
+        "right"
+    )
+    assert "actor_B" not in read_mapping(ROOT / "examples" / "mappings" / "reach.toml").ids
