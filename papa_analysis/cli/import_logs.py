@@ -1,4 +1,4 @@
-"""``papa import``: turn recorded logs into a dataset folder (mapped wide logs or BIDS motion)."""
+"""``papa import``: turn recorded logs into a dataset folder (mapped logs or BIDS motion)."""
 
 from __future__ import annotations
 
@@ -15,8 +15,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser = add_command(
         subparsers,
         "import",
-        "Import recorded logs (wide per-frame CSVs with a TOML mapping, or a BIDS motion "
-        "folder) into a validated dataset folder.",
+        "Import recorded logs (wide per-frame CSVs, C3D, OptiTrack Motive or Vicon Nexus "
+        "exports, with a TOML mapping; or a BIDS motion folder) into a validated dataset "
+        "folder. What the import dropped and its plausibility warnings go to stderr.",
         "papa import --mapping examples/mappings/unity.toml --out data/unity "
         "tests/importers/data/unity/pickplace_*.csv",
     )
