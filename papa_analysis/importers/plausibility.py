@@ -26,8 +26,10 @@ from papa_analysis.importers.mapping import Mapping
 RATE_TOLERANCE = 0.2
 #: Heights (m) a resting hand may have above the table top (a hand-held tracker, a glove).
 REST_HEIGHT_M = (-0.1, 0.25)
-#: Fraction of a point's samples that may repeat the previous position exactly.
+#: Fraction of a hand's moving samples that may repeat the previous position exactly.
 MAX_REPEATED = 0.25
+#: A hand moves past a sample when its neighbours lie more than this (m) apart on an axis.
+MOVING_M = 0.001
 #: Files named at most in one warning.
 SHOW = 10
 TRIAL_KEY = ["session_id", "block", "trial"]
@@ -230,12 +232,20 @@ def _rates(tracks: _Tracks, nominal: float) -> list[str]:
 
 
 def _repeats(tracks: _Tracks) -> list[str]:
-    """Hands whose samples repeat the previous position exactly (NaN equal to NaN)."""
+    """Hands that, while moving, often repeat the previous position exactly.
+
+    A sample is counted when the hand moves past it (its neighbours differ by more than
+    ``MOVING_M``): a hand at rest may hold still exactly (a simulator, a filtered tracker),
+    but a moving hand that repeats every other sample was sent at half the log's rate.
+    """
     xyz = tracks.frames[["x", "y", "z"]].to_numpy(dtype="float64")
-    inside = np.ones(len(xyz), dtype=bool)
-    inside[tracks.first] = False
+    n_rows = len(xyz)
+    inside = np.zeros(n_rows, dtype=bool)  # rows with a previous and a next row in the track
+    inside[1:-1] = tracks.code[2:] == tracks.code[:-2]
     finite = np.isfinite(xyz[:, :2]).all(axis=1)
-    counted = inside & finite & np.roll(finite, 1)
+    moving = np.zeros(n_rows, dtype=bool)
+    moving[1:-1] = (np.abs(xyz[2:] - xyz[:-2]) > MOVING_M).any(axis=1)  # NaN: not moving
+    counted = inside & finite & np.roll(finite, 1) & moving
     equal = np.zeros(len(xyz), dtype=bool)
     same = (xyz[1:] == xyz[:-1]) | (np.isnan(xyz[1:]) & np.isnan(xyz[:-1]))
     equal[1:] = same.all(axis=1)
@@ -256,7 +266,8 @@ def _repeats(tracks: _Tracks) -> list[str]:
     for point, part in odd.groupby(level="point"):
         out.append(
             f"{point} repeats its previous position exactly in {part.min():.0%} to "
-            f"{part.max():.0%} of its samples, in {_files(part.index.get_level_values('_file'))}"
+            f"{part.max():.0%} of its samples while it moves, in "
+            f"{_files(part.index.get_level_values('_file'))}"
             ": a partner's hand replicated over the network at a lower rate than the log's?"
         )
     return out

@@ -350,7 +350,8 @@ def test_a_network_replicated_partner_hand(copy):
     (folder / "table_S01_B.csv").unlink()
     found = _warnings("unity2p", folder)
     assert found == [
-        "hand_B repeats its previous position exactly in 50% to 50% of its samples, in "
+        "hand_B repeats its previous position exactly in 50% to 50% of its samples while it "
+        "moves, in "
         "table_S01_A.csv: a partner's hand replicated over the network at a lower rate than "
         "the log's?"
     ]
