@@ -490,8 +490,12 @@ def _trials(
         release = pd.to_numeric(out["release_time"], errors="coerce").to_numpy(dtype="float64")
         at = _disc_rows_at(disc_xy, disc_t, disc_codes, release)
         out["release_x"], out["release_y"] = _rows_xy(disc_xy, at)
-    order = [f for f in schema.field_names if f in out.columns]
-    return out[order]
+    for f in schema.fields:
+        # every schema column, as a loaded dataset has: analyses may read optional ones
+        if f.name not in out.columns:
+            empty = {"number": np.full(n, np.nan), "boolean": pd.array([pd.NA] * n, "boolean")}
+            out[f.name] = empty.get(f.type, np.full(n, None, dtype=object))
+    return out[list(schema.field_names)]
 
 
 def _disc_rows_at(

@@ -379,3 +379,24 @@ def test_a_frame_column_with_a_rate_gives_the_time(copy):
     hand = ds.frames[(ds.frames["point"] == "hand_A") & (ds.frames["trial"] == 1)]
     assert hand["time"].iloc[0] == pytest.approx(1 / 50)  # Vicon counts frames from 1
     assert np.diff(hand["time"].to_numpy()) == pytest.approx(1 / 50)
+
+
+def test_a_restarted_clock_serves_the_steps_downstream(tmp_path):
+    from papa_analysis.events import movement_segments
+    from papa_analysis.importers import export_bids, import_bids
+
+    ds = _import("c3d")
+    moves = movement_segments(ds.frames, blocks=ds.blocks)
+    assert set(moves["trial"]) == {1, 2} and set(moves["participant_id"]) == {"P01", "P02"}
+    # every movement lies on the block clock, inside its own trial's frames
+    spans = ds.frames.groupby("trial")["time"].agg(["min", "max"])
+    lo = spans.loc[moves["trial"], "min"].to_numpy()
+    hi = spans.loc[moves["trial"], "max"].to_numpy()
+    assert ((lo <= moves["t_start"].to_numpy()) & (moves["t_end"].to_numpy() <= hi)).all()
+    assert (moves.loc[moves["trial"] == 2, "t_start"] > spans.loc[1, "max"]).all()
+    back = import_bids(export_bids(ds, tmp_path / "bids"))
+    order = ["trial", "point", "time"]
+    ours = ds.frames.astype({"point": str}).sort_values(order)
+    theirs = back.frames.astype({"point": str}).sort_values(order)
+    np.testing.assert_array_equal(theirs["time"].to_numpy(), ours["time"].to_numpy())
+    np.testing.assert_array_equal(theirs["x"].to_numpy(), ours["x"].to_numpy())
