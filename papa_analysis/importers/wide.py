@@ -193,15 +193,18 @@ def _recording(rec: Recording, m: Mapping) -> _Built:
     holder = _holder(table, rec.primary, m)
     ids_array = ids.reset_index(drop=True)
     tracks = []
+    matched: dict[Path, tuple[pd.DataFrame, np.ndarray, np.ndarray]] = {}
     for p in m.points:
         if p.name in rec.points and m.join == "time":
             path = rec.points[p.name]
-            source = own[path]
-            t = raw_time(source, path, m)
-            rows = _nearest(time, t)
-            keep_p, note_p = order_rows(t, trial[rows], path, m, p.name)
-            notes += [note_p] if note_p else []
-            source, t, rows = source[keep_p], t[keep_p], rows[keep_p]
+            if path not in matched:  # once per file, however many points it holds
+                t = raw_time(own[path], path, m)
+                rows = _nearest(time, t)
+                held = ", ".join(q for q, f in rec.points.items() if f == path)
+                keep_p, note_p = order_rows(t, trial[rows], path, m, held)
+                notes += [note_p] if note_p else []
+                matched[path] = (own[path][keep_p], t[keep_p], rows[keep_p])
+            source, t, rows = matched[path]
         elif p.name in rec.points:
             path = rec.points[p.name]
             source = own[path][keep]
