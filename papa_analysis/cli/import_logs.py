@@ -1,8 +1,10 @@
-"""``papa import``: turn recorded logs into a dataset folder (mapped wide logs or BIDS motion)."""
+"""``papa import``: turn recorded logs into a dataset folder (mapped logs or BIDS motion)."""
 
 from __future__ import annotations
 
 import argparse
+import sys
+import warnings
 
 from papa_analysis.cli._common import add_command
 from papa_analysis.errors import InputError
@@ -13,8 +15,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser = add_command(
         subparsers,
         "import",
-        "Import recorded logs (wide per-frame CSVs with a TOML mapping, or a BIDS motion "
-        "folder) into a validated dataset folder.",
+        "Import recorded logs (wide per-frame CSVs, C3D, OptiTrack Motive or Vicon Nexus "
+        "exports, with a TOML mapping; or a BIDS motion folder) into a validated dataset "
+        "folder. What the import dropped and its plausibility warnings go to stderr.",
         "papa import --mapping examples/mappings/unity.toml --out data/unity "
         "tests/importers/data/unity/pickplace_*.csv",
     )
@@ -44,9 +47,18 @@ def run(args: argparse.Namespace) -> int:
 
     check_target(args.out, overwrite=args.overwrite, flag="--overwrite")
     from papa_analysis.importers import import_bids, import_wide
+    from papa_analysis.importers.plausibility import ImportCheckWarning
     from papa_analysis.io import save_dataset
 
-    dataset = import_bids(args.files[0]) if args.bids else import_wide(args.files, args.mapping)
+    with warnings.catch_warnings():
+        # printed below from the provenance, each once, after the import's own messages
+        warnings.simplefilter("ignore", ImportCheckWarning)
+        dataset = import_bids(args.files[0]) if args.bids else import_wide(args.files, args.mapping)
+    provenance = dataset.meta.provenance
+    for note in provenance.get("dropped", []):
+        print(f"papa import: note: {note}", file=sys.stderr)
+    for message in provenance.get("warnings", []):
+        print(f"papa import: warning: {message}", file=sys.stderr)
     out = save_dataset(dataset, args.out, format=args.format, overwrite=args.overwrite)
     print(
         f"imported {len(args.files)} file(s): {len(dataset.sessions)} session(s), "
