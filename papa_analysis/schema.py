@@ -25,6 +25,9 @@ TABLES: tuple[str, ...] = (
     "frames",
     "questionnaire",
 )
+#: The conditions the study's own analyses compare (sessions.condition may hold any label;
+#: the comparisons of the paper's design leave sessions of other labels out, and say so).
+STUDY_CONDITIONS: tuple[str, ...] = ("HHI", "HAI-deception", "HAI-informed")
 #: Tables a dataset may omit.
 OPTIONAL_TABLES: frozenset[str] = frozenset({"questionnaire"})
 

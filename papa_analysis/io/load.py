@@ -30,6 +30,7 @@ from papa_analysis.io.plausibility import (
     TRIAL_KEY,
     check_actors,
     check_completeness,
+    check_conditions,
     check_rates,
     check_trial_events,
 )
@@ -413,6 +414,8 @@ def _small_table_checks(
         problems += check_keys(tables, table_schema(name), origins[name])
     if "blocks" in tables:
         problems += check_actors(tables["blocks"], origins["blocks"])
+    if "sessions" in tables:
+        problems += check_conditions(tables["sessions"], origins["sessions"])
     return problems
 
 

@@ -15,8 +15,9 @@ from dataclasses import replace
 import numpy as np
 import pandas as pd
 
-from papa_analysis.io.checks import Origin
+from papa_analysis.io.checks import Origin, close_matches
 from papa_analysis.io.problems import Problem
+from papa_analysis.schema import STUDY_CONDITIONS
 
 #: Warning checks a user may silence, and what each one flags.
 PLAUSIBILITY_CHECKS: dict[str, str] = {
@@ -24,6 +25,7 @@ PLAUSIBILITY_CHECKS: dict[str, str] = {
     "event-outside-frames": "an event time outside its trial's frame time range",
     "time-jump": "one gap between consecutive samples far longer than the sampling interval",
     "sampling-rate": "a session sampled at a rate far from the other sessions'",
+    "condition-label": "a session whose condition is not one of the study's three",
 }
 #: Event columns of trials in the order a trial's events happen.
 EVENT_ORDER = ("appear_time", "pickup_time", "release_time", "receive_time", "place_time")
@@ -190,6 +192,31 @@ def check_actors(blocks: pd.DataFrame, origin: Origin) -> list[Problem]:
         blocks["actor_A"].to_numpy(),
     )
     return [] if found is None else [found]
+
+
+def check_conditions(sessions: pd.DataFrame, origin: Origin) -> list[Problem]:
+    """Sessions whose condition is another label than the study's (a typo, or a new design).
+
+    Any label is valid; the warning says which sessions the study's comparisons will leave
+    out and, for a label close to one of the study's, which was probably meant.
+    """
+    if "condition" not in sessions.columns:
+        return []
+    labels = sessions["condition"].astype(object)
+    other = (labels.notna() & ~labels.isin(STUDY_CONDITIONS)).to_numpy()
+    problems = []
+    for label in sorted(set(labels[other].astype(str))):
+        hint = close_matches(label, STUDY_CONDITIONS)
+        found = origin.locate(
+            "sessions",
+            "condition",
+            (labels.astype(str) == label).to_numpy() & other,
+            f"condition {label!r} is not one of the study's ({', '.join(STUDY_CONDITIONS)})"
+            f"{hint}; the comparisons of the study's conditions leave these sessions out",
+            labels.to_numpy(),
+        )
+        problems.append(_warning(found, "condition-label"))
+    return [p for p in problems if p is not None]
 
 
 def check_rates(rates: pd.DataFrame) -> list[Problem]:

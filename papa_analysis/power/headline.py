@@ -35,9 +35,9 @@ from papa_analysis.errors import InputError, PapaError
 from papa_analysis.inputs import RandomState, check_integer
 from papa_analysis.io.dataset import Dataset
 from papa_analysis.power.engine import Outcome, PowerResult, simulated_power
+from papa_analysis.schema import STUDY_CONDITIONS
 from papa_analysis.simulate import StudyConfig, simulate_study
 
-ALL_CONDITIONS = ("HHI", "HAI-deception", "HAI-informed")
 #: BF01 above which the division of labour counts as equal across conditions.
 EQUIVALENCE_BF01: float = 3.0
 
@@ -119,21 +119,21 @@ TESTS: dict[str, StudyTest] = {
             "emd-pairs",
             "pair-level EMD: HHI more variable than both HAI conditions",
             "ANOVA p",
-            ALL_CONDITIONS,
+            STUDY_CONDITIONS,
             _emd_pairs,
         ),
         StudyTest(
             "pass-informed",
             "passes per pick-up: HAI-informed above HHI",
             "ANOVA p",
-            ALL_CONDITIONS,
+            STUDY_CONDITIONS,
             _pass_informed,
         ),
         StudyTest(
             "division-equivalence",
             "division of labour equal across conditions (BF01 > 3)",
             "BF01",
-            ALL_CONDITIONS,
+            STUDY_CONDITIONS,
             _division_equivalence,
         ),
         StudyTest(
@@ -189,7 +189,7 @@ def study_replicate(
             "study_replicate: random_state must be a numpy.random.SeedSequence, "
             f"got {type(random_state).__name__}"
         )
-    counts = dict.fromkeys(ALL_CONDITIONS, 0) | dict.fromkeys(spec.conditions, n)
+    counts = dict.fromkeys(STUDY_CONDITIONS, 0) | dict.fromkeys(spec.conditions, n)
     dataset = simulate_study(
         n_hhi=counts["HHI"],
         n_deception=counts["HAI-deception"],

@@ -29,6 +29,7 @@ from papa_analysis.inputs import (
 )
 from papa_analysis.io.dataset import Dataset, DatasetMeta
 from papa_analysis.parallel import parallel_map, spawn_seeds
+from papa_analysis.schema import STUDY_CONDITIONS
 from papa_analysis.simulate import kernel as K
 from papa_analysis.simulate.actors import ActorParams, HumanPopulation, papa_actor
 from papa_analysis.simulate.protocol import Protocol, pass_points, trial_schedule
@@ -41,7 +42,7 @@ from papa_analysis.simulate.tables import (
     trials_table,
 )
 
-CONDITIONS: tuple[str, ...] = ("HHI", "HAI-deception", "HAI-informed")
+CONDITIONS: tuple[str, ...] = STUDY_CONDITIONS
 #: Session-id prefix per condition.
 PREFIXES: dict[str, str] = {"HHI": "hhi", "HAI-deception": "dec", "HAI-informed": "inf"}
 

@@ -18,7 +18,7 @@ import pandas as pd
 from papa_analysis.coverage import no_block, sessions_without_phase, warn_left_out
 from papa_analysis.errors import InputError, PapaError
 from papa_analysis.inputs import require_columns, require_frame
-from papa_analysis.schema import table_schema
+from papa_analysis.schema import STUDY_CONDITIONS
 from papa_analysis.stats.anova import anova, tukey
 from papa_analysis.stats.bayes import bayes_anova
 from papa_analysis.stats.describe import describe_groups
@@ -234,8 +234,20 @@ def _group_notes(groups: pd.DataFrame, between: str, unit: str) -> list[str]:
     return notes
 
 
-def _conditions() -> list[str]:
-    return list(table_schema("sessions").field("condition").enum or ())
+def _study_conditions_only(values: pd.DataFrame, measure: str) -> tuple[pd.DataFrame, list[str]]:
+    """The rows of the study's conditions, and the note (and warning) on the other labels'
+    sessions, which a comparison of the study's conditions leaves out."""
+    other = (~values["condition"].isin(STUDY_CONDITIONS) & values["condition"].notna()).to_numpy()
+    labels = sorted(set(values.loc[other, "condition"].astype(str)))
+    message = warn_left_out(
+        measure,
+        "session",
+        sorted(set(values.loc[other, "session_id"].astype(str))),
+        f"condition {', '.join(map(repr, labels))} is not one of the study's "
+        f"{', '.join(STUDY_CONDITIONS)}",
+        stacklevel=4,
+    )
+    return values.loc[~other].reset_index(drop=True), [] if message is None else [message]
 
 
 def _experimental_pickups(
@@ -392,7 +404,7 @@ def division_of_labour(
                 pairs["n_pickups"] > 0, 100.0 * own / pairs["n_pickups"], np.nan
             )
     pairs["division_of_labour"] = (pairs["pct_1"] - pairs["pct_2"]).abs()
-    pairs = _with_condition(pairs, sessions)
+    pairs, other = _study_conditions_only(_with_condition(pairs, sessions), "division of labour")
     res = compare_groups(
         pairs,
         "division_of_labour",
@@ -400,11 +412,13 @@ def division_of_labour(
         unit="pair",
         measure="division of labour",
         unit_columns=["session_id"],
-        levels=_conditions(),
+        levels=STUDY_CONDITIONS,
         tests=("anova", "bayes"),
         r=r,
     )
-    return _add_notes(res, _sessions_without_blocks(sessions, blocks, "division of labour"))
+    return _add_notes(
+        res, [*_sessions_without_blocks(sessions, blocks, "division of labour"), *other]
+    )
 
 
 def pass_percentages(
@@ -512,7 +526,8 @@ def pass_percentages(
         ],
         sessions,
     )
-    notes = _sessions_without_blocks(sessions, blocks, "pass percentage")
+    out, other = _study_conditions_only(out, "pass percentage")
+    notes = [*_sessions_without_blocks(sessions, blocks, "pass percentage"), *other]
     unknown = int(out["n_unknown"].sum())
     if unknown:
         notes.append(
@@ -525,7 +540,7 @@ def pass_percentages(
         unit="actor",
         measure="pass percentage",
         unit_columns=["session_id", "participant_id"],
-        levels=_conditions(),
+        levels=STUDY_CONDITIONS,
         tests=("anova", "tukey"),
         subgroups_by="kind",
     )

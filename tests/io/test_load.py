@@ -288,7 +288,7 @@ def test_positions_in_other_units_get_a_hint(example_copy, scale, unit):
 @pytest.mark.parametrize(
     ("rel", "column", "value", "expected"),
     [
-        ("sessions.csv", "condition", "HAI", "one of ['HHI', 'HAI-deception', 'HAI-informed']"),
+        ("participants.csv", "kind", "robot", "one of ['human', 'agent']"),
         ("trials.csv", "color", "P", "one of ['M', 'Y', 'G', 'B', 'R']"),
     ],
 )
@@ -311,7 +311,7 @@ def test_empty_table(example_copy):
 
 
 def test_every_problem_is_collected(example_copy):
-    edit_csv(example_copy, "sessions.csv", lambda df: df.__setitem__("condition", ["HHI", "XX"]))
+    edit_csv(example_copy, "blocks.csv", lambda df: df.__setitem__("phase", ["warmup"] * len(df)))
     edit_csv(
         example_copy,
         "participants.csv",
@@ -321,10 +321,14 @@ def test_every_problem_is_collected(example_copy):
 
 
 def test_error_message_lists_problems(example_copy):
-    edit_csv(example_copy, "sessions.csv", lambda df: df.__setitem__("condition", ["HHI", "XX"]))
+    edit_csv(
+        example_copy,
+        "blocks.csv",
+        lambda df: df.__setitem__("phase", ["experimental", "XX", "experimental", "experimental"]),
+    )
     with pytest.raises(DatasetError) as info:
         load_dataset(example_copy)
-    assert "sessions.csv [sessions] column 'condition', row 2: value 'XX'" in str(info.value)
+    assert "blocks.csv [blocks] column 'phase', row 2: value 'XX'" in str(info.value)
     assert len(info.value.problems) == 1
 
 
@@ -340,7 +344,7 @@ def test_save_refuses_invalid_tables_and_writes_nothing(tmp_path):
 
 def test_save_without_validation_writes_trusted_tables_unchecked(tmp_path):
     ds = load_dataset(EXAMPLE)
-    broken = ds.with_tables(sessions=ds.sessions.assign(condition="XX"))
+    broken = ds.with_tables(blocks=ds.blocks.assign(phase="XX"))
     save_dataset(broken, tmp_path / "out", validate=False)  # the check is skipped, not moved
     with pytest.raises(DatasetError, match="value 'XX'"):
         load_dataset(tmp_path / "out")

@@ -180,3 +180,14 @@ def test_validate_cli_silence(example, tmp_path, capsys):
     assert "1 warning(s)" in capsys.readouterr().out
     assert main(["validate", "--silence", "block-without-trials", str(out)]) == 0
     assert "0 warning(s)" in capsys.readouterr().out
+
+
+def test_a_condition_outside_the_study_is_a_warning_with_the_closest(example, tmp_path):
+    sessions = example.sessions.assign(condition=["hhi", "joint-reach"])
+    out = save_dataset(example.with_tables(sessions=sessions), tmp_path / "d")
+    problems = validate_dataset(out)
+    assert [p.check for p in problems] == ["condition-label", "condition-label"]
+    said = " ".join(map(str, problems))
+    assert "condition 'hhi' is not one of the study's" in said and "did you mean 'HHI'" in said
+    assert "condition 'joint-reach'" in said and "leave these sessions out" in said
+    assert validate_dataset(out, silence=["condition-label"]) == []

@@ -340,3 +340,21 @@ def test_measures_run_on_a_simulated_study():
     assert len(passes.values) == 60
     assert set(passes.values["kind"]) == {"human", "agent"}
     assert passes.anova is not None and passes.tukey is not None
+
+
+def test_sessions_of_another_condition_are_kept_but_left_out_of_the_comparison():
+    trials, blocks, sessions, participants = make_study(
+        {
+            "h1": ("HHI", [_block("AB"), _block("AA")]),
+            "h2": ("HHI", [_block("A"), _block("B")]),
+            "s1": ("solo-reach", [_block("AB"), _block("B")]),
+        }
+    )
+    expected = (
+        "division of labour: 1 session(s) left out (condition 'solo-reach' is not one of the "
+        "study's HHI, HAI-deception, HAI-informed): s1"
+    )
+    with pytest.warns(LeftOutWarning) as caught:
+        res = division_of_labour(trials, blocks, sessions)
+    assert expected in res.notes and expected in [str(w.message) for w in caught]
+    assert set(res.values["session_id"]) == {"h1", "h2"}

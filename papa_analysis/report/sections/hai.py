@@ -23,10 +23,11 @@ from papa_analysis.report.figures import MIN_UNITS, condition_heatmaps, group_va
 from papa_analysis.report.render import PAGE_WIDTH_IN
 from papa_analysis.report.runner import Context, Stage
 from papa_analysis.report.sections._common import ALPHA, fmt_p, new_axes, sessions_of, verdict
+from papa_analysis.schema import STUDY_CONDITIONS
 from papa_analysis.stats import division_of_labour, emd_comparisons, pass_percentages
 from papa_analysis.stats.measures import GroupComparison
 
-CONDITIONS = ("HHI", "HAI-deception", "HAI-informed")
+CONDITIONS = STUDY_CONDITIONS
 #: Per EMD level: the HAI groups, and the HHI group each is compared with (Tukey).
 EMD_GROUPS: dict[str, tuple[tuple[str, str], str]] = {
     "pair": (("HAI-deception", "HAI-informed"), "HHI"),
