@@ -343,7 +343,7 @@ def test_measures_run_on_a_simulated_study():
 
 
 def test_sessions_of_another_condition_are_kept_but_left_out_of_the_comparison():
-    trials, blocks, sessions, participants = make_study(
+    trials, blocks, sessions, _ = make_study(
         {
             "h1": ("HHI", [_block("AB"), _block("AA")]),
             "h2": ("HHI", [_block("A"), _block("B")]),
