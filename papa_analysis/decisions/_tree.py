@@ -1,8 +1,11 @@
-"""The tree: nodes, growing, sending weighted rows down a test, and class probabilities.
+"""The tree: growing it (compiled), its nodes, and class probabilities from it.
 
-A node holds the class-weight distribution of its test (one row per branch; a leaf has one
-row). Rows with a missing value at a test go down every branch with a share of their
-weight equal to the branch's share of the node's distribution.
+A grown tree is held flat while it is pruned: per node its test (``feature``, ``threshold``),
+its children (``count`` consecutive node ids from ``first``), its class-weight distribution
+(one row per branch; a leaf has one row), an ``empty`` flag and the training rows and weights
+that reached it. Rows with a missing value at a test go down every branch with a share of
+their weight equal to the branch's share of the node's distribution. The pruned tree is then
+handed to Python as :class:`Node` objects.
 """
 
 from __future__ import annotations
@@ -10,18 +13,19 @@ from __future__ import annotations
 import numpy as np
 
 from papa_analysis.decisions._route import branches, route
-from papa_analysis.decisions._split import SMALL, SplitContext, add_unknowns, select_split
+from papa_analysis.decisions._scan import SMALL
+from papa_analysis.decisions._split import add_unknowns, class_weights, select_split, shares
+from papa_analysis.decisions._sums import pairwise_sum
+from papa_analysis.jit import njit_cached
 
 
 class Node:
-    """One node of a C4.5 tree.
+    """One node of a fitted C4.5 tree.
 
     Parameters
     ----------
     dist : numpy.ndarray of shape (n_branches, n_classes)
         Class weights per branch of the node's test (one row for a leaf).
-    rows, weights : numpy.ndarray or None
-        The training rows that reached the node and their weights (kept while pruning).
     feature : int, default -1
         Attribute tested, -1 for a leaf.
     threshold : float, default NaN
@@ -32,21 +36,17 @@ class Node:
         A leaf grown from no training weight: prediction then uses the parent's branch.
     """
 
-    __slots__ = ("children", "dist", "empty", "feature", "rows", "threshold", "weights")
+    __slots__ = ("children", "dist", "empty", "feature", "threshold")
 
     def __init__(
         self,
         dist: np.ndarray,
-        rows: np.ndarray | None,
-        weights: np.ndarray | None,
         feature: int = -1,
         threshold: float = float("nan"),
         children: list[Node] | None = None,
         empty: bool = False,
     ) -> None:
         self.dist = dist
-        self.rows = rows
-        self.weights = weights
         self.feature = feature
         self.threshold = threshold
         self.children = children
@@ -56,13 +56,6 @@ class Node:
     def is_leaf(self) -> bool:
         """Whether the node is a leaf."""
         return self.children is None
-
-    def make_leaf(self) -> None:
-        """Replace the subtree by a leaf holding the node's class weights."""
-        self.dist = self.dist.sum(axis=0, keepdims=True)
-        self.children = None
-        self.feature = -1
-        self.threshold = float("nan")
 
     def iter_nodes(self) -> list[Node]:
         """All nodes of the subtree, parents before children."""
@@ -75,115 +68,187 @@ class Node:
         return out
 
 
-def class_weights(y: np.ndarray, w: np.ndarray, n_classes: int) -> np.ndarray:
-    """Total weight of each class."""
-    return np.bincount(y, weights=w, minlength=n_classes)
-
-
-def branch_of(node: Node, X: np.ndarray, rows: np.ndarray) -> np.ndarray:
-    """Branch index of each row under the node's test, -1 where the value is missing."""
-    return branches(X, node.feature, node.threshold, rows)
-
-
-def _shares(dist: np.ndarray) -> np.ndarray:
-    total = dist.sum()
-    return dist.sum(axis=1) / total if total > 0 else np.zeros(len(dist))
-
-
-def split_rows(
-    node: Node, dist: np.ndarray, X: np.ndarray, rows: np.ndarray, w: np.ndarray
-) -> tuple[list[tuple[np.ndarray, np.ndarray]], bool]:
-    """Send weighted rows down the node's test; missing values split by ``dist``'s shares.
+def training_data(X: np.ndarray, y: np.ndarray, n_values: tuple[int, ...], m: int) -> tuple:
+    """Pack the encoded training set for the compiled growth.
 
     Parameters
     ----------
-    node : Node
-        An internal node.
-    dist : numpy.ndarray
-        The distribution whose branch shares weight the rows with a missing value.
-    X : numpy.ndarray
-        Encoded features.
-    rows, w : numpy.ndarray
-        Row indices and weights.
+    X : numpy.ndarray of shape (n_samples, n_features)
+        Encoded features (nominal as value indices, NaN missing).
+    y : numpy.ndarray of int
+        Class indices.
+    n_values : tuple of int
+        Number of values of each nominal attribute, 0 for a numeric one.
+    m : int
+        J48's ``-M``.
 
     Returns
     -------
-    parts : list of (rows, weights)
-        One pair per branch: its rows with a known value, then (if its share exceeds
-        ``SMALL``) the rows with a missing value, weighted by the share.
-    one_branch : bool
-        Whether every known value went down the same branch.
+    tuple
+        ``(X, y, n_values, numeric, values, value_rows, starts, m, many_valued_only)``:
+        ``numeric`` lists the numeric attributes; ``values[starts[j]:starts[j + 1]]`` are
+        the known values of attribute ``j`` over all rows, sorted stably (where cuts are
+        moved to), and ``value_rows`` their rows; ``many_valued_only`` is True when every
+        attribute is nominal with at least 0.3 * n_samples values (only then do such
+        attributes count towards the average gain).
     """
-    out_rows, out_w, bounds, known = route(X, node.feature, node.threshold, rows, w, _shares(dist))
-    parts = [
-        (out_rows[bounds[i] : bounds[i + 1]], out_w[bounds[i] : bounds[i + 1]])
-        for i in range(len(bounds) - 1)
-    ]
-    return parts, int(np.count_nonzero(known)) == 1
+    X = np.ascontiguousarray(X, dtype=np.float64)
+    n_rows = X.shape[0]
+    values, rows, starts = [np.empty(0)], [np.empty(0, np.intp)], [0]
+    for j, v in enumerate(n_values):
+        if not v:
+            known = np.flatnonzero(~np.isnan(X[:, j]))
+            order = known[np.argsort(X[known, j], kind="stable")]
+            values.append(X[order, j])
+            rows.append(order)
+        starts.append(starts[-1] + (0 if v else order.size))
+    many_valued_only = all(v > 0 and v >= 0.3 * n_rows - SMALL for v in n_values)
+    return (
+        X,
+        np.ascontiguousarray(y, dtype=np.intp),
+        np.asarray(n_values, dtype=np.int64),
+        np.array([j for j, v in enumerate(n_values) if not v], dtype=np.intp),
+        np.concatenate(values),
+        np.concatenate(rows).astype(np.intp),
+        np.asarray(starts, dtype=np.intp),
+        int(m),
+        bool(many_valued_only),
+    )
 
 
+@njit_cached
+def grow(data: tuple, n_classes: int) -> tuple:
+    """Grow the unpruned tree on every training row (weight 1).
+
+    Returns
+    -------
+    tuple
+        The flat tree ``(feature, threshold, first, count, empty, dist, rows, weights)``,
+        one list entry per node (see the module docstring); node 0 is the root.
+    """
+    X, y = data[0], data[1]
+    n_rows = X.shape[0]
+    feature, threshold, first, count, empty = [-1], [np.nan], [-1], [0], [False]
+    dist = [np.zeros((1, n_classes))]
+    node_rows, node_w = [np.arange(n_rows)], [np.ones(n_rows)]
+    todo = [0]
+    while len(todo):
+        i = todo.pop()
+        rows, w = node_rows[i], node_w[i]
+        weights = class_weights(y, rows, w, n_classes)
+        found, test, cut, split = select_split(data, rows, w, weights)
+        if found:
+            out_rows, out_w, bounds, known = route(X, test, cut, rows, w, shares(split))
+            # The cut, moved to a training value of the whole set (as J48 moves it), can
+            # fall below every value at this node when values closer than J48's 1e-6
+            # tolerance differ (e.g. 0.295 and 0.29500000000000004): every row then goes
+            # one way and J48 itself would recurse without end. Such a node is a leaf.
+            if np.count_nonzero(known) != 1:
+                feature[i], threshold[i], dist[i] = test, cut, split
+                first[i], count[i] = len(feature), bounds.size - 1
+                for b in range(bounds.size - 1):
+                    feature.append(-1)
+                    threshold.append(np.nan)
+                    first.append(-1)
+                    count.append(0)
+                    empty.append(False)
+                    dist.append(np.zeros((1, n_classes)))
+                    node_rows.append(out_rows[bounds[b] : bounds[b + 1]])
+                    node_w.append(out_w[bounds[b] : bounds[b + 1]])
+                for b in range(count[i] - 1, -1, -1):
+                    todo.append(first[i] + b)
+                continue
+        dist[i] = weights.reshape(1, n_classes)
+        empty[i] = abs(pairwise_sum(w)) < SMALL
+    return feature, threshold, first, count, empty, dist, node_rows, node_w
+
+
+@njit_cached
 def node_distribution(
-    node: Node, X: np.ndarray, y: np.ndarray, rows: np.ndarray, w: np.ndarray, n_classes: int
+    tree: tuple, data: tuple, node: int, rows: np.ndarray, w: np.ndarray
 ) -> np.ndarray:
-    """The distribution of rows under the node's test, for re-fitting it to other rows.
+    """The distribution of other rows under a node's test (for re-fitting it to them).
 
     Rows with a missing value are shared out in proportion to the new known weights, as
-    when the test was chosen.
+    when the test was chosen; a leaf puts everything in its single branch.
+    """
+    X, y = data[0], data[1]
+    feature, threshold, count, dist = tree[0], tree[1], tree[3], tree[5]
+    n_branches, n_classes = dist[node].shape
+    if count[node] == 0:
+        return class_weights(y, rows, w, n_classes).reshape(1, n_classes)
+    branch = branches(X, feature[node], threshold[node], rows)
+    out = np.zeros((n_branches, n_classes))
+    for i in range(rows.size):
+        if branch[i] >= 0:
+            out[branch[i], y[rows[i]]] += w[i]
+    return add_unknowns(out, y, rows, w, branch < 0)
 
-    Parameters
-    ----------
-    node : Node
-        Any node (a leaf puts everything in its single branch).
-    X, y : numpy.ndarray
-        Encoded features and class indices.
-    rows, w : numpy.ndarray
-        Row indices and weights.
-    n_classes : int
-        Number of classes.
+
+@njit_cached
+def flatten(tree: tuple) -> tuple:
+    """The nodes reachable from the root, in preorder, as arrays.
 
     Returns
     -------
-    numpy.ndarray of shape (n_branches, n_classes)
+    tuple
+        ``(feature, threshold, n_children, empty, n_branches, dist)``, ``dist`` holding every
+        node's distribution one after the other.
     """
-    if node.is_leaf:
-        return class_weights(y[rows], w, n_classes)[None, :]
-    branch = branch_of(node, X, rows)
-    known = branch >= 0
-    n_branches = len(node.dist)
-    cells = branch[known] * n_classes + y[rows][known]
-    dist = np.bincount(cells, weights=w[known], minlength=n_branches * n_classes)
-    return add_unknowns(dist.reshape(n_branches, n_classes), y[rows][~known], w[~known])
+    feature, threshold, first, count, empty, dist = tree[:6]
+    order = []
+    todo = [0]
+    while len(todo):
+        i = todo.pop()
+        order.append(i)
+        for b in range(count[i] - 1, -1, -1):
+            todo.append(first[i] + b)
+    n = len(order)
+    n_classes = dist[0].shape[1]
+    out_feature = np.empty(n, np.intp)
+    out_threshold = np.empty(n)
+    out_count = np.empty(n, np.intp)
+    out_empty = np.empty(n, np.bool_)
+    out_branches = np.empty(n, np.intp)
+    size = 0
+    for i in order:
+        size += dist[i].shape[0]
+    out_dist = np.empty((size, n_classes))
+    at = 0
+    for k in range(n):
+        i = order[k]
+        out_feature[k], out_threshold[k], out_count[k] = feature[i], threshold[i], count[i]
+        out_empty[k], out_branches[k] = empty[i], dist[i].shape[0]
+        out_dist[at : at + dist[i].shape[0]] = dist[i]
+        at += dist[i].shape[0]
+    return out_feature, out_threshold, out_count, out_empty, out_branches, out_dist
 
 
-def grow(ctx: SplitContext, rows: np.ndarray, w: np.ndarray) -> Node:
-    """Grow the unpruned tree on weighted rows.
-
-    Parameters
-    ----------
-    ctx : SplitContext
-        The training set.
-    rows, w : numpy.ndarray
-        Row indices and weights.
-
-    Returns
-    -------
-    Node
-        The root; every node keeps its rows and weights.
-    """
-    weights = class_weights(ctx.y[rows], w, ctx.n_classes)
-    split = select_split(ctx, rows, w, weights)
-    if split is None:
-        return Node(weights[None, :], rows, w, empty=abs(w.sum()) < SMALL)
-    node = Node(split.dist, rows, w, split.feature, split.threshold)
-    parts, one_branch = split_rows(node, node.dist, ctx.X, rows, w)
-    if one_branch:
-        # The cut, moved to a training value of the whole set (as J48 moves it), can fall
-        # below every value at this node when values closer than J48's 1e-6 tolerance
-        # differ (e.g. 0.295 and 0.29500000000000004): every row then goes one way and J48
-        # itself would recurse without end. Such a node is a leaf.
-        return Node(weights[None, :], rows, w, empty=abs(w.sum()) < SMALL)
-    node.children = [grow(ctx, r, pw) for r, pw in parts]
-    return node
+def nodes_from_preorder(flat: tuple) -> Node:
+    """Build :class:`Node` objects from :func:`flatten`'s arrays; returns the root."""
+    feature, threshold, count, empty, n_branches, dist = flat
+    bounds = np.concatenate(([0], np.cumsum(n_branches)))
+    root: Node | None = None
+    parents: list[tuple[Node, int]] = []
+    for k in range(feature.size):
+        n = int(count[k])
+        node = Node(
+            dist[bounds[k] : bounds[k + 1]],
+            int(feature[k]),
+            float(threshold[k]),
+            [] if n else None,
+            bool(empty[k]),
+        )
+        if parents:
+            parent, expected = parents[-1]
+            parent.children.append(node)
+            if len(parent.children) == expected:
+                parents.pop()
+        else:
+            root = node
+        if n:
+            parents.append((node, n))
+    return root
 
 
 def _class_probability(dist: np.ndarray, branch: int) -> np.ndarray:
@@ -215,15 +280,15 @@ def accumulate_probabilities(
     if node.is_leaf:
         out[rows] += w[:, None] * _class_probability(node.dist, 0)[None, :]
         return
-    branch = branch_of(node, X, rows)
+    branch = branches(X, node.feature, node.threshold, rows)
     missing = branch < 0
-    shares = _shares(node.dist)
+    share = shares(node.dist)
     for i, child in enumerate(node.children):
         here = branch == i
         if child.empty:
             out[rows[here]] += w[here, None] * _class_probability(node.dist, i)[None, :]
             continue
         part_rows = np.concatenate([rows[here], rows[missing]])
-        part_w = np.concatenate([w[here], w[missing] * shares[i]])
+        part_w = np.concatenate([w[here], w[missing] * share[i]])
         if part_rows.size:
             accumulate_probabilities(child, X, part_rows, part_w, out)

@@ -22,15 +22,14 @@ from sklearn.base import BaseEstimator, ClassifierMixin
 from sklearn.utils import Tags
 from sklearn.utils.validation import check_is_fitted, validate_data
 
+from papa_analysis.decisions._build import fit_tree
 from papa_analysis.decisions._data import (
     encode_features,
     encode_features_fit,
     encode_target,
 )
 from papa_analysis.decisions._format import tree_text
-from papa_analysis.decisions._prune import Pruner
-from papa_analysis.decisions._split import SplitContext
-from papa_analysis.decisions._tree import accumulate_probabilities, grow
+from papa_analysis.decisions._tree import accumulate_probabilities
 from papa_analysis.errors import InputError
 from papa_analysis.inputs import is_finite_number, is_integer
 
@@ -183,16 +182,8 @@ class C45Classifier(ClassifierMixin, BaseEstimator):
         # A nominal column with no value at all (all missing) gets 0 like a numeric one:
         # either way it can never split.
         n_values = tuple(len(a.values) if a.values is not None else 0 for a in attributes)
-        ctx = SplitContext.from_training(matrix, codes, len(classes), n_values, min_num_obj)
-        n_rows = matrix.shape[0]
-        pruner = Pruner(matrix, codes, len(classes), confidence)
-        with _deep_recursion():
-            root = grow(ctx, np.arange(n_rows), np.ones(n_rows))
-            pruner.collapse(root)
-            pruner.prune(root)
+        root = fit_tree(matrix, codes, len(classes), n_values, min_num_obj, confidence)
         nodes = root.iter_nodes()
-        for node in nodes:
-            node.rows = node.weights = None
         used = {node.feature for node in nodes if not node.is_leaf}
         self.classes_ = classes
         self.attributes_ = attributes
