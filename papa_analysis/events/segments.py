@@ -17,8 +17,9 @@ import numpy as np
 import pandas as pd
 
 from papa_analysis.errors import InputError
+from papa_analysis.events._rest_moves import arrival_index, departure_index
 from papa_analysis.events._tracks import key_tuples, trial_keys
-from papa_analysis.events.movements import ONSET_FRACTION, planar_speed, speed_stretch
+from papa_analysis.events.movements import ONSET_FRACTION, planar_speed
 from papa_analysis.events.pickups import derive_events
 from papa_analysis.events.thresholds import EventThresholds
 from papa_analysis.geometry import SIDES
@@ -137,80 +138,41 @@ class _HandTrack:
         return slice(lo, max(lo, hi))
 
     def departure(self, trial: int, before: float, after: float) -> float | None:
-        """Onset of the movement that left rest for an event at ``before``.
-
-        The hand's last at-rest sample in ``(after, before]`` marks the departure; the
-        start is the onset (speed >= ``fraction`` x peak) of the fastest movement between
-        it and ``before``, not earlier than ``after`` nor than the start of that stay at
-        rest.
-        """
+        """Onset of the movement that left rest for an event at ``before`` (see
+        :func:`~papa_analysis.events._rest_moves.departure_index`)."""
         # (after, before]: the window ends at the first sample after ``before``
         sl = self._window(trial, after, "right", np.nextafter(before, np.inf))
-        time, rest, speed = self.time[sl], self.at_rest[sl], self.speed[sl]
-        at = np.flatnonzero(rest & (time > after) & (time <= before))
-        if at.size == 0:
-            return None
-        r = int(at[-1])
-        hi = int(np.searchsorted(time, before, side="right"))
-        start = self._stretch(speed, r, hi)[0]
-        # the onset lies within the stay at rest that the hand is leaving
-        outside = np.flatnonzero(~rest[: r + 1])
-        lo = max(
-            int(np.searchsorted(time, after, side="right")), outside[-1] + 1 if outside.size else 0
-        )
-        return float(time[max(start, lo)] if start is not None else time[r])
+        time = self.time[sl]
+        at = departure_index(time, self.at_rest[sl], self.speed[sl], after, before, self.fraction)
+        return None if at < 0 else float(time[at])
 
     def arrival(self, trial: int, after: float, before: float) -> float | None:
-        """End of the movement that reached rest after an event at ``after``.
-
-        The first at-rest sample in ``(after, before)`` marks the arrival; the end is the
-        offset of the fastest movement between ``after`` and it, not later than ``before``
-        nor than the end of that stay at rest.
-        """
+        """End of the movement that reached rest after an event at ``after`` (see
+        :func:`~papa_analysis.events._rest_moves.arrival_index`)."""
         sl = self._window(trial, after, "left", before)
-        time, rest, speed = self.time[sl], self.at_rest[sl], self.speed[sl]
-        at = np.flatnonzero(rest & (time > after) & (time < before))
-        if at.size == 0:
-            return None
-        a = int(at[0])
-        lo = int(np.searchsorted(time, after, side="left"))
-        end = self._stretch(speed, lo, a + 1)[1]
-        # the offset lies within the stay at rest that the hand is reaching
-        outside = np.flatnonzero(~rest[a:]) + a
-        hi = (
-            min(
-                int(np.searchsorted(time, before, side="left")),
-                outside[0] if outside.size else time.size,
-            )
-            - 1
-        )
-        return float(time[min(end, hi)] if end is not None else time[a])
+        time = self.time[sl]
+        at = arrival_index(time, self.at_rest[sl], self.speed[sl], after, before, self.fraction)
+        return None if at < 0 else float(time[at])
 
-    def _stretch(self, speed: np.ndarray, lo: int, hi: int) -> tuple[int | None, int | None]:
-        window = speed[lo:hi]
-        if window.size == 0 or not np.isfinite(window).any():
-            return None, None
-        peak = lo + int(np.nanargmax(window))
-        return speed_stretch(speed, peak, self.fraction * float(speed[peak]))
-
-    def position(self, trial: int, t: float) -> tuple[float, float]:
-        """Hand (x, y) at time ``t``, interpolated between valid samples."""
+    def positions(self, trials: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Hand (x, y) at times ``t`` of ``trials``, interpolated between valid samples."""
         if self.block_clock:
             if self._valid_time.size == 0:
-                return float("nan"), float("nan")
+                return np.full(t.size, np.nan), np.full(t.size, np.nan)
             return (
-                float(np.interp(t, self._valid_time, self._valid_x)),
-                float(np.interp(t, self._valid_time, self._valid_y)),
+                np.interp(t, self._valid_time, self._valid_x),
+                np.interp(t, self._valid_time, self._valid_y),
             )
-        sl = self._slice(trial)
-        ok = np.isfinite(self.x[sl]) & np.isfinite(self.y[sl])
-        if not ok.any():
-            return float("nan"), float("nan")
-        times = self.time[sl][ok]
-        return (
-            float(np.interp(t, times, self.x[sl][ok])),
-            float(np.interp(t, times, self.y[sl][ok])),
-        )
+        x, y = np.full(t.size, np.nan), np.full(t.size, np.nan)
+        for trial in np.unique(trials):
+            sl = self._slice(int(trial))
+            ok = np.isfinite(self.x[sl]) & np.isfinite(self.y[sl])
+            if ok.any():
+                here = trials == trial
+                times = self.time[sl][ok]
+                x[here] = np.interp(t[here], times, self.x[sl][ok])
+                y[here] = np.interp(t[here], times, self.y[sl][ok])
+        return x, y
 
 
 def subtask_segments(
@@ -304,12 +266,10 @@ def subtask_segments(
     )
     actors = _actors(dataset.blocks)
     frames = dataset.frames
-    hands = frames[frames["point"].astype(str).isin([f"hand_{s}" for s in SIDES]).to_numpy()]
-    hands = hands.assign(
-        point=hands["point"].astype(str), session_id=hands["session_id"].astype(str)
-    )
-    by_block = dict(list(hands.groupby(["session_id", "block"], sort=False)))
-    segments: list[dict[str, Any]] = []
+    hands = frames[_text(frames["point"]).isin([f"hand_{s}" for s in SIDES]).to_numpy()]
+    hands = hands.assign(point=_text(hands["point"]), session_id=_text(hands["session_id"]))
+    by_block = dict(list(hands.groupby(["session_id", "block"], sort=False, observed=True)))
+    segments: list[pd.DataFrame] = []
     skipped: list[dict[str, Any]] = []
     for (session, block), block_ev in ev.groupby(["session_id", "block"], sort=True):
         block_frames = by_block.get((session, int(block)))
@@ -326,13 +286,25 @@ def subtask_segments(
                 )
         out = _Block(session, int(block), tracks, actors, segments, skipped)
         out.run(block_ev.sort_values("trial", kind="stable").reset_index(drop=True))
-    seg = pd.DataFrame(segments, columns=list(SEGMENT_COLUMNS))
+    seg = (
+        pd.concat(segments, ignore_index=True)
+        if segments
+        else pd.DataFrame([], columns=list(SEGMENT_COLUMNS))
+    )
     seg = seg.sort_values(["session_id", "block", "trial", "t_start"], kind="stable")
     return SubtaskSegments(
         segments=seg.reset_index(drop=True),
         skipped=pd.DataFrame(skipped, columns=list(SKIPPED_COLUMNS)),
         events_source=source,
     )
+
+
+def _text(column: pd.Series) -> pd.Series:
+    """A column as text; a categorical one stays categorical (its categories become text)
+    rather than turning millions of frame rows into string objects."""
+    if isinstance(column.dtype, pd.CategoricalDtype):
+        return column.cat.rename_categories(column.cat.categories.astype(str))
+    return column.astype(str)
 
 
 def _actors(blocks: pd.DataFrame) -> dict[tuple[str, int, str], str]:
@@ -345,7 +317,8 @@ def _actors(blocks: pd.DataFrame) -> dict[tuple[str, int, str], str]:
 
 
 class _Block:
-    """Segments of one block; appends rows to the shared ``segments``/``skipped`` lists."""
+    """Segments of one block; appends a table of them to the shared ``segments`` list and
+    rows to the shared ``skipped`` list."""
 
     def __init__(
         self,
@@ -353,11 +326,12 @@ class _Block:
         block: int,
         tracks: dict[str, _HandTrack],
         actors: dict[tuple[str, int, str], str],
-        segments: list[dict[str, Any]],
+        segments: list[pd.DataFrame],
         skipped: list[dict[str, Any]],
     ) -> None:
         self.session, self.block, self.tracks, self.actors = session, block, tracks, actors
         self.segments, self.skipped = segments, skipped
+        self.found: list[tuple[int, str, str, float, float]] = []
 
     def run(self, ev: pd.DataFrame) -> None:
         self.timeline = _timeline(ev)
@@ -366,28 +340,40 @@ class _Block:
             if isinstance(row["pickup_side"], str):
                 self._trial(row, previous)
             previous = row
+        if self.found:
+            self.segments.append(self._table())
 
     def _add(self, trial: int, side: str, subtask: str, t0: float, t1: float) -> None:
-        track = self.tracks[side]
-        x0, y0 = track.position(trial, t0)
-        x1, y1 = track.position(trial, t1)
-        self.segments.append(
+        self.found.append((trial, side, subtask, t0, t1))
+
+    def _table(self) -> pd.DataFrame:
+        """The block's segments, the hand positions at both ends interpolated per side."""
+        trial, side, subtask, t0, t1 = (np.asarray(c) for c in zip(*self.found, strict=True))
+        t0, t1 = t0.astype(np.float64), t1.astype(np.float64)
+        ends = np.full((t0.size, 4), np.nan)
+        for name in np.unique(side):
+            here = side == name
+            x0, y0 = self.tracks[name].positions(trial[here], t0[here])
+            x1, y1 = self.tracks[name].positions(trial[here], t1[here])
+            ends[here] = np.column_stack([x0, y0, x1, y1])
+        return pd.DataFrame(
             {
                 "session_id": self.session,
                 "block": self.block,
-                "trial": trial,
-                "side": side,
-                "participant_id": self.actors.get((self.session, self.block, side)),
-                "subtask": subtask,
+                "trial": trial.astype(np.int64),
+                "side": side.astype(object),
+                "participant_id": [self.actors.get((self.session, self.block, s)) for s in side],
+                "subtask": subtask.astype(object),
                 "t_start": t0,
                 "t_end": t1,
                 "duration_s": t1 - t0,
-                "x_start": x0,
-                "y_start": y0,
-                "x_end": x1,
-                "y_end": y1,
-                "distance_m": float(np.hypot(x1 - x0, y1 - y0)),
-            }
+                "x_start": ends[:, 0],
+                "y_start": ends[:, 1],
+                "x_end": ends[:, 2],
+                "y_end": ends[:, 3],
+                "distance_m": np.hypot(ends[:, 2] - ends[:, 0], ends[:, 3] - ends[:, 1]),
+            },
+            columns=list(SEGMENT_COLUMNS),
         )
 
     def _skip(self, trial: int, side: str, subtask: str, reason: str) -> None:
