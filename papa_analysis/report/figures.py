@@ -238,8 +238,10 @@ def condition_heatmaps(
     0       HHI           2          3
     """
     ids = sessions.set_index("session_id")["condition"].astype(str)
-    condition = frames["session_id"].astype(str).map(ids)
-    present = [c for c in order if (condition == c).any()]
+    # conditions are looked up per distinct session, not per frame row (millions of them)
+    codes, uniques = pd.factorize(frames["session_id"])
+    of_session = pd.Index(uniques).astype(str).map(ids).to_numpy(dtype=object)
+    present = [c for c in order if (of_session == c).any()]
     if not present:
         raise InputError(f"condition_heatmaps: no frames in any of the conditions {list(order)}")
     ncols = 1 if len(present) == 1 else 2
@@ -251,7 +253,7 @@ def condition_heatmaps(
     )  # fmt: skip
     rows = []
     for ax, name in zip(axes.flat, present, strict=False):
-        mine = frames[condition == name]
+        mine = frames[np.isin(codes, np.flatnonzero(of_session == name))]
         hist = trajectory_histogram(mine, bins=bins, geometry=geometry)
         n_sessions = mine["session_id"].nunique()
         plot_heatmap(hist, ax=ax, geometry=geometry, title=f"{name} ({n_sessions} sessions)")
