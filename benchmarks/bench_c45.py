@@ -2,7 +2,7 @@
 300,000 rows (both as CPU seconds of one fit).
 
 Data: 10 numeric features (rounded to 3 decimals), 3 classes with label noise. Ours is the
-median of a few fits in this process after one warm-up fit (numba's compiled split scan is
+median of a few fits in this process after one warm-up fit (numba's compiled fit is
 then loaded; its first-call cost in a fresh process is printed separately). J48 (Weka 3.6,
 ``-C 0.25 -M 2``) runs in one JVM that first fits the same data a few times, so the JIT has
 compiled it, then reports the median thread CPU time of the timed fits
