@@ -85,18 +85,21 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Load the dataset, fit, write the CSV file(s) and print a short summary."""
-    from papa_analysis.fit import FitWarning, fit_pass, fit_pickup
+    from papa_analysis.fit import FITS, FitWarning
     from papa_analysis.io import load_dataset
     from papa_analysis.model import DecisionParams
+    from papa_analysis.model.sequences import decision_kind
     from papa_analysis.parallel import open_executor
 
-    if args.decision == "pass" and args.delta is not None:
-        raise InputError(
-            "--delta applies to the pick-up decision only (the pass drive has delta_s)"
-        )
+    kind = decision_kind(args.decision)
+    if not kind.height_scaled:
+        for flag, value in (("--delta", args.delta), ("--height-exponent", args.height_exponent)):
+            if value is not None:
+                raise InputError(
+                    f"{flag} applies to the pick-up decision only (the {kind.name} drive, "
+                    f"equation {kind.equation}, has no height scaling)"
+                )
     if args.height_exponent is not None:
-        if args.decision == "pass":
-            raise InputError("--height-exponent applies to the pick-up decision only")
         if args.delta == "exponent":
             raise InputError("--height-exponent fixes gamma, which --delta exponent fits")
         if not math.isfinite(args.height_exponent):
@@ -117,15 +120,14 @@ def run(args: argparse.Namespace) -> int:
         jobs=args.jobs,
         progress=not args.no_progress,
     )
+    if kind.height_scaled:
+        gamma = 1.0 if args.height_exponent is None else args.height_exponent
+        options["delta"] = args.delta or "height"
+        options["params"] = DecisionParams(pickup_height_exponent=gamma)
     with warnings.catch_warnings(), open_executor(args.scheduler) as executor:
         warnings.simplefilter("ignore", FitWarning)
         options["executor"] = executor
-        if args.decision == "pickup":
-            gamma = 1.0 if args.height_exponent is None else args.height_exponent
-            params = DecisionParams(pickup_height_exponent=gamma)
-            result = fit_pickup(dataset, delta=args.delta or "height", params=params, **options)
-        else:
-            result = fit_pass(dataset, **options)
+        result = FITS[kind.name](dataset, **options)
     result.table().to_csv(args.out, index=False)
     if args.predictions is not None:
         result.predictions.to_csv(args.predictions, index=False)

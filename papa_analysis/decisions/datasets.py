@@ -20,7 +20,7 @@ When the trials carry no logged pick-up events, they are derived from the frames
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any, Literal
 
 import numpy as np
@@ -30,7 +30,7 @@ from papa_analysis.errors import InputError
 from papa_analysis.events import with_derived_events
 from papa_analysis.geometry import SIDES, TARGET_COLORS
 from papa_analysis.inputs import is_finite_number, require_columns, require_dataset
-from papa_analysis.model.sequences import PICKUP, decision_kind
+from papa_analysis.model.sequences import PASS, PICKUP, decision_kind
 
 Decision = Literal["pickup", "pass"]
 
@@ -144,8 +144,7 @@ def candidate_attributes(decision: Decision) -> list[str]:
 
 
 def _attributes(decision: str) -> dict[str, str]:
-    kind = decision_kind(decision)
-    return PICKUP_ATTRIBUTES if kind is PICKUP else PASS_ATTRIBUTES
+    return _ATTRIBUTES[decision_kind(decision).name]
 
 
 def pickup_decisions(
@@ -294,9 +293,18 @@ def decision_table(dataset: Any, decision: Decision, **options: Any) -> pd.DataF
     >>> len(decision_table(load_dataset("tests/data/example-dataset"), "pickup")) > 0
     True
     """
-    _attributes(decision)
-    build = pickup_decisions if decision == "pickup" else pass_decisions
-    return build(dataset, **options)
+    return _BUILDERS[decision_kind(decision).name](dataset, **options)
+
+
+#: Each decision's table builder and candidate attributes, by name.
+_BUILDERS: dict[str, Callable[..., pd.DataFrame]] = {
+    PICKUP.name: pickup_decisions,
+    PASS.name: pass_decisions,
+}
+_ATTRIBUTES: dict[str, dict[str, str]] = {
+    PICKUP.name: PICKUP_ATTRIBUTES,
+    PASS.name: PASS_ATTRIBUTES,
+}
 
 
 def _trial_table(

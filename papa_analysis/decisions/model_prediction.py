@@ -28,18 +28,24 @@ dynamics of a pick and place task. Frontiers in Psychology 8, 1061.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any, Literal
 
 import numpy as np
 import pandas as pd
 
-from papa_analysis.decisions.datasets import pass_decisions, pickup_decisions
+from papa_analysis.decisions.datasets import decision_table
 from papa_analysis.inputs import check_number, check_positive, require_columns
 from papa_analysis.model.equations import pass_drive, pickup_drive
 from papa_analysis.model.params import DecisionParams
-from papa_analysis.model.sequences import PASS, PICKUP, carried_states, decision_kind
+from papa_analysis.model.sequences import (
+    PASS,
+    PICKUP,
+    DecisionKind,
+    carried_states,
+    decision_kind,
+)
 from papa_analysis.paper_results import finding, proportion
 
 
@@ -220,11 +226,7 @@ def predict_pickups(
         height_ref_m=params.height_ref_m,
         height_exponent=params.pickup_height_exponent,
     )
-    x = carried_states(table, alpha, PICKUP.sequence, params)
-    known = np.isfinite(alpha)
-    predicted = pd.Series(np.where(x > 0, "A", "B"), dtype=object).where(known, None)
-    observed = table["pickup_side"].astype(object).reset_index(drop=True)
-    return _prediction_frame(table, observed, alpha, x, predicted)
+    return _prediction_frame(table, PICKUP, alpha, params)
 
 
 def predict_passes(
@@ -277,16 +279,15 @@ def predict_passes(
         sigma_s,
         delta_s,
     )
-    x = carried_states(table, alpha, PASS.sequence, params)
-    known = np.isfinite(alpha)
-    predicted = pd.Series(x > 0, dtype="boolean").where(known, pd.NA)
-    observed = table["passed"].astype("boolean").reset_index(drop=True)
-    return _prediction_frame(table, observed, alpha, x, predicted)
+    return _prediction_frame(table, PASS, alpha, params)
 
 
 def _prediction_frame(
-    table: pd.DataFrame, observed: pd.Series, alpha: np.ndarray, x: np.ndarray, predicted: pd.Series
+    table: pd.DataFrame, kind: DecisionKind, alpha: np.ndarray, params: DecisionParams
 ) -> pd.DataFrame:
+    x = carried_states(table, alpha, kind.sequence, params)
+    predicted = kind.labels(x > 0, np.isfinite(alpha))
+    observed = table[kind.label].astype(kind.choice_dtype).reset_index(drop=True)
     both = observed.notna() & predicted.notna()
     correct = pd.Series(pd.NA, index=observed.index, dtype="boolean")
     correct[both] = (observed[both].astype(object) == predicted[both].astype(object)).to_numpy()
@@ -453,17 +454,22 @@ def model_prediction(
     >>> result.pairs["session_id"].tolist()
     ['S01', 'S02']
     """
-    decision = decision_kind(decision).name
-    if isinstance(data, pd.DataFrame):
-        table = data
-    else:
-        build = pickup_decisions if decision == "pickup" else pass_decisions
-        table = build(data, conditions=conditions)
-    if decision == "pickup":
-        predictions = predict_pickups(table, sigma=sigma, params=params)
-        paper: dict[str, float] | None = None
-    else:
-        predictions = predict_passes(table, sigma_s=sigma_s, delta_s=delta_s, params=params)
-        paper = {}
+    kind = decision_kind(decision)
+    table = (
+        data
+        if isinstance(data, pd.DataFrame)
+        else decision_table(data, kind.name, conditions=conditions)
+    )
+    given = {"sigma": sigma, "sigma_s": sigma_s, "delta_s": delta_s}
+    predict, paper = _PREDICTIONS[kind.name]
+    predictions = predict(table, **{name: given[name] for name in kind.parameters}, params=params)
     pairs = pair_accuracy(predictions)
-    return ModelPrediction(decision, predictions, pairs, accuracy_summary(pairs, paper=paper))
+    return ModelPrediction(kind.name, predictions, pairs, accuracy_summary(pairs, paper=paper))
+
+
+#: Each decision's predictor and the paper's accuracy figures to compare with (None: the
+#: pick-up's, from :func:`paper_pickup_accuracy`; the paper gives none for the pass).
+_PREDICTIONS: dict[str, tuple[Callable[..., pd.DataFrame], dict[str, float] | None]] = {
+    PICKUP.name: (predict_pickups, None),
+    PASS.name: (predict_passes, {}),
+}

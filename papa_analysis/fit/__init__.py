@@ -12,11 +12,15 @@
 """
 
 from papa_analysis.fit.bootstrap import bootstrap_estimates, percentile_intervals, resample_units
-from papa_analysis.fit.fit import FitResult, FitWarning, fit_pass, fit_pickup
+from papa_analysis.fit.fit import FITS, FitResult, FitWarning, fit_pass, fit_pickup
 from papa_analysis.fit.likelihood import (
+    DRIVES,
     Design,
+    DriveModel,
     Parameterisation,
     check_identifiable,
+    decision_design,
+    drive_of,
     log_likelihood,
     log_likelihood_and_gradient,
     parameterisation,
@@ -34,7 +38,10 @@ from papa_analysis.fit.recovery import (
 )
 
 __all__ = [
+    "DRIVES",
+    "FITS",
     "Design",
+    "DriveModel",
     "FitResult",
     "FitWarning",
     "ModelSimulator",
@@ -42,6 +49,8 @@ __all__ = [
     "RecoveryResult",
     "bootstrap_estimates",
     "check_identifiable",
+    "decision_design",
+    "drive_of",
     "fit_pass",
     "fit_pickup",
     "log_likelihood",

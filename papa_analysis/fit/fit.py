@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import math
 import warnings
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -26,7 +26,7 @@ import pandas as pd
 from scipy.stats import norm
 from tqdm.auto import tqdm
 
-from papa_analysis.decisions.datasets import pass_decisions, pickup_decisions
+from papa_analysis.decisions.datasets import decision_table
 from papa_analysis.errors import InputError, NotIdentifiableError
 from papa_analysis.fit._optimise import maximise, starting_points, wald
 from papa_analysis.fit.bootstrap import bootstrap_estimates, percentile_intervals
@@ -36,14 +36,13 @@ from papa_analysis.fit.likelihood import (
     Parameterisation,
     check_identifiable,
     choice_probability,
+    decision_design,
     log_likelihood_and_gradient,
     parameterisation,
-    pass_design,
-    pickup_design,
 )
 from papa_analysis.inputs import RandomState, check_fraction, check_integer
 from papa_analysis.model.params import DecisionParams
-from papa_analysis.model.sequences import decision_kind, integrate_sequences
+from papa_analysis.model.sequences import PASS, PICKUP, decision_kind, integrate_sequences
 from papa_analysis.parallel import spawn_seeds
 
 By = Literal["pooled", "pair", "participant"]
@@ -250,25 +249,26 @@ def fit_pickup(
     """
     if delta not in DELTA_MODES:
         raise InputError(f"delta: expected one of {list(DELTA_MODES)}, got {delta!r}")
-    table = (
-        data if isinstance(data, pd.DataFrame) else pickup_decisions(data, conditions=conditions)
+    return _fit(
+        _Options(
+            decision=PICKUP.name,
+            by=by,
+            delta=delta,
+            bootstrap=bootstrap,
+            resample=resample,
+            ci_level=ci_level,
+            cv_folds=cv_folds,
+            n_starts=n_starts,
+            reference_actor=reference_actor,
+            params=DecisionParams() if params is None else params,
+            jobs=jobs,
+            executor=executor,
+            progress=progress,
+        ),
+        data,
+        conditions,
+        random_state,
     )
-    options = _Options(
-        decision="pickup",
-        by=by,
-        delta=delta,
-        bootstrap=bootstrap,
-        resample=resample,
-        ci_level=ci_level,
-        cv_folds=cv_folds,
-        n_starts=n_starts,
-        reference_actor=reference_actor,
-        params=DecisionParams() if params is None else params,
-        jobs=jobs,
-        executor=executor,
-        progress=progress,
-    )
-    return _fit(table, options, random_state)
 
 
 def fit_pass(
@@ -331,23 +331,30 @@ def fit_pass(
     >>> result.estimates[["parameter", "estimate"]].round(2).values.tolist()
     [['sigma_s', 1.45], ['delta_s', 3.93], ['kappa', 6.99]]
     """
-    table = data if isinstance(data, pd.DataFrame) else pass_decisions(data, conditions=conditions)
-    options = _Options(
-        decision="pass",
-        by=by,
-        delta=None,
-        bootstrap=bootstrap,
-        resample=resample,
-        ci_level=ci_level,
-        cv_folds=cv_folds,
-        n_starts=n_starts,
-        reference_actor=None,
-        params=DecisionParams() if params is None else params,
-        jobs=jobs,
-        executor=executor,
-        progress=progress,
+    return _fit(
+        _Options(
+            decision=PASS.name,
+            by=by,
+            delta=None,
+            bootstrap=bootstrap,
+            resample=resample,
+            ci_level=ci_level,
+            cv_folds=cv_folds,
+            n_starts=n_starts,
+            reference_actor=None,
+            params=DecisionParams() if params is None else params,
+            jobs=jobs,
+            executor=executor,
+            progress=progress,
+        ),
+        data,
+        conditions,
+        random_state,
     )
-    return _fit(table, options, random_state)
+
+
+#: The maximum-likelihood fit of each decision, by name.
+FITS: dict[str, Callable[..., FitResult]] = {PICKUP.name: fit_pickup, PASS.name: fit_pass}
 
 
 def _groups(table: pd.DataFrame, decision: str, by: str) -> list[tuple[str, pd.DataFrame]]:
@@ -398,8 +405,15 @@ class _Options:
         set_(self, "n_starts", check_integer(self.n_starts, "n_starts", minimum=1))
 
 
-def _fit(table: pd.DataFrame, options: _Options, random_state: RandomState) -> FitResult:
+def _fit(
+    options: _Options, data: Any, conditions: Sequence[str] | None, random_state: RandomState
+) -> FitResult:
     decision, by = options.decision, options.by
+    table = (
+        data
+        if isinstance(data, pd.DataFrame)
+        else decision_table(data, decision, conditions=conditions)
+    )
     if not isinstance(table, pd.DataFrame) or table.empty:
         raise InputError(f"data: expected a non-empty {decision} decision table or a dataset")
     groups = _groups(table, decision, by)
@@ -450,16 +464,10 @@ class _GroupFit:
     messages: list[str]
 
 
-def _design(sub: pd.DataFrame, options: _Options) -> Design:
-    if options.decision == "pickup":
-        return pickup_design(sub, options.params)
-    return pass_design(sub)
-
-
 def _fit_group(
     name: str, sub: pd.DataFrame, seed: np.random.SeedSequence, options: _Options
 ) -> _GroupFit:
-    design = _design(sub, options)
+    design = decision_design(sub, options.decision, options.params)
     single = check_identifiable(design, name)
     reference = options.reference_actor
     if reference is None and options.by == "participant" and options.delta == "per-actor":
@@ -588,15 +596,9 @@ def _predictions(
     kappa = math.exp(theta[-1])
     known = design.scored
     act = x > 0
-    if options.decision == "pickup":
-        observed = pd.Series(
-            np.where(design.y == 1.0, "A", np.where(design.y == 0.0, "B", None)), dtype=object
-        )
-        predicted = pd.Series(np.where(act, "A", "B"), dtype=object)
-    else:
-        observed = pd.Series(design.y == 1.0, dtype="boolean").where(design.scored, pd.NA)
-        predicted = pd.Series(act, dtype="boolean")
-    predicted = predicted.where(np.isfinite(alpha), None if options.decision == "pickup" else pd.NA)
+    kind = decision_kind(options.decision)
+    observed = kind.labels(design.y == 1.0, np.isfinite(design.y))
+    predicted = kind.labels(act, np.isfinite(alpha))
     correct = pd.Series((act == (design.y == 1.0)), dtype="boolean").where(known, pd.NA)
     out = design.keys.copy()
     out.insert(0, "group", name)

@@ -27,6 +27,7 @@ multi-start search uses.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 from typing import Literal
 
@@ -38,7 +39,14 @@ from papa_analysis.errors import InputError, NotIdentifiableError
 from papa_analysis.inputs import check_numbers, require_columns, require_instance
 from papa_analysis.jit import njit_cached
 from papa_analysis.model.params import DecisionParams
-from papa_analysis.model.sequences import PASS, PICKUP, integrate_sequences, sequence_order
+from papa_analysis.model.sequences import (
+    PASS,
+    PICKUP,
+    DecisionKind,
+    decision_kind,
+    integrate_sequences,
+    sequence_order,
+)
 
 DeltaMode = Literal["height", "exponent", "per-actor"]
 DELTA_MODES: tuple[str, ...] = ("height", "exponent", "per-actor")
@@ -50,6 +58,7 @@ GAMMA_BOUNDS: tuple[float, float] = (-10.0, 10.0)
 LOG_DELTA_BOUNDS: tuple[float, float] = (math.log(0.1), math.log(10.0))
 SIGMA_S_BOUNDS: tuple[float, float] = (0.0, 4.0)
 LOG_DELTA_S_BOUNDS: tuple[float, float] = (math.log(0.05), math.log(100.0))
+_KAPPA = ("kappa", True, LOG_KAPPA_BOUNDS)
 
 #: Columns of a pick-up decision table that the pick-up likelihood reads.
 PICKUP_COLUMNS: tuple[str, ...] = (
@@ -135,9 +144,10 @@ class Design:
     @property
     def scored(self) -> np.ndarray:
         """Rows with an observed choice and a known drive (the rows the likelihood sums)."""
-        if self.decision == "pass":
-            return np.isfinite(self.y) & np.isfinite(self.v)
-        return np.isfinite(self.y) & np.isfinite(self.u_a) & np.isfinite(self.u_b)
+        known = np.isfinite(self.y)
+        for name in drive_of(self.decision).inputs:
+            known &= np.isfinite(getattr(self, name))
+        return known
 
     def take(self, rows: np.ndarray, start: np.ndarray | None = None) -> Design:
         """The design restricted to ``rows`` (in that order), with optional new starts."""
@@ -226,8 +236,7 @@ def pickup_design(table: pd.DataFrame, params: DecisionParams | None = None) -> 
     require_columns(table, "table", PICKUP_COLUMNS)
     order, start = sequence_order(table, PICKUP.sequence)
     t = table.iloc[order].reset_index(drop=True)
-    side = t["pickup_side"].astype(object)
-    y = np.where(side == "A", 1.0, np.where(side == "B", 0.0, np.nan))
+    y = PICKUP.observed(t[PICKUP.label])
     actors_a = t["actor_A"].astype(str).to_numpy()
     actors_b = t["actor_B"].astype(str).to_numpy()
     actors = tuple(sorted(set(actors_a) | set(actors_b)))
@@ -248,13 +257,16 @@ def pickup_design(table: pd.DataFrame, params: DecisionParams | None = None) -> 
     )
 
 
-def pass_design(table: pd.DataFrame) -> Design:
+def pass_design(table: pd.DataFrame, params: DecisionParams | None = None) -> Design:
     """Build the pass :class:`Design` from a pass decision table.
 
     Parameters
     ----------
     table : pandas.DataFrame
         From :func:`papa_analysis.decisions.datasets.pass_decisions`.
+    params : DecisionParams, optional
+        Unused (the pass drive has no height scaling); accepted so that both designs are
+        built alike (:func:`decision_design`).
 
     Returns
     -------
@@ -280,8 +292,7 @@ def pass_design(table: pd.DataFrame) -> Design:
     t = table.iloc[order].reset_index(drop=True)
     _column(t, "arm_length_A", positive=True)
     _column(t, "arm_length_B", positive=True)
-    passed = t["passed"].astype("boolean")
-    y = np.where(passed.isna(), np.nan, passed.fillna(False).astype(bool).astype(float))
+    y = PASS.observed(t[PASS.label])
     return Design(
         decision="pass",
         y=y,
@@ -345,15 +356,11 @@ class Parameterisation:
     def alpha(self, theta: np.ndarray, design: Design) -> np.ndarray:
         """Drives of every row for each candidate ``theta`` (shape ``(C, P)`` or ``(P,)``)."""
         th = np.atleast_2d(np.asarray(theta, dtype=float))
-        if self.decision == "pass":
-            sigma_s, delta_s = th[:, 0:1], np.exp(th[:, 1:2])
-            out = (sigma_s - design.v[None, :]) * delta_s
-        else:
-            da, db = self._deltas(th, design)
-            out = np.exp(th[:, 0:1]) * (da * design.u_a[None, :] - db * design.u_b[None, :])
+        out = drive_of(self.decision).alpha(self, th, design)
         return out if np.ndim(theta) == 2 else out[0]
 
-    def _deltas(self, th: np.ndarray, design: Design) -> tuple[np.ndarray, np.ndarray]:
+    def deltas(self, th: np.ndarray, design: Design) -> tuple[np.ndarray, np.ndarray]:
+        """Pick-up: the height scalings of sides A and B for each candidate row of ``th``."""
         if self.delta == "height":
             gamma = design.height_exponent
             return design.h_a[None, :] ** gamma, design.h_b[None, :] ** gamma
@@ -366,32 +373,41 @@ class Parameterisation:
 
     def alpha_jacobian(self, theta: np.ndarray, design: Design) -> np.ndarray:
         """``d alpha_t / d theta_j`` for one ``theta``: shape ``(P - 1, n)`` (kappa excluded)."""
-        th = np.asarray(theta, dtype=float)
-        alpha = self.alpha(th, design)
-        if self.decision == "pass":
-            return np.vstack([np.full(design.n, math.exp(th[1])), alpha])
-        rows = [alpha]
-        sigma = math.exp(th[0])
-        if self.delta == "exponent":
-            da, db = self._deltas(th[None, :], design)
+        return drive_of(self.decision).jacobian(self, np.asarray(theta, dtype=float), design)
+
+
+def _pickup_alpha(model: Parameterisation, th: np.ndarray, design: Design) -> np.ndarray:
+    da, db = model.deltas(th, design)
+    return np.exp(th[:, 0:1]) * (da * design.u_a[None, :] - db * design.u_b[None, :])
+
+
+def _pass_alpha(model: Parameterisation, th: np.ndarray, design: Design) -> np.ndarray:
+    sigma_s, delta_s = th[:, 0:1], np.exp(th[:, 1:2])
+    return (sigma_s - design.v[None, :]) * delta_s
+
+
+def _pickup_jacobian(model: Parameterisation, th: np.ndarray, design: Design) -> np.ndarray:
+    rows = [model.alpha(th, design)]
+    sigma = math.exp(th[0])
+    da, db = (d[0] for d in model.deltas(th[None, :], design))
+    if model.delta == "exponent":
+        rows.append(
+            sigma * (da * np.log(design.h_a) * design.u_a - db * np.log(design.h_b) * design.u_b)
+        )
+    elif model.delta == "per-actor":
+        for j in model.free_actors:
             rows.append(
                 sigma
                 * (
-                    da[0] * np.log(design.h_a) * design.u_a
-                    - db[0] * np.log(design.h_b) * design.u_b
+                    np.where(design.ia == j, da * design.u_a, 0.0)
+                    - np.where(design.ib == j, db * design.u_b, 0.0)
                 )
             )
-        elif self.delta == "per-actor":
-            da, db = self._deltas(th[None, :], design)
-            for j in self.free_actors:
-                rows.append(
-                    sigma
-                    * (
-                        np.where(design.ia == j, da[0] * design.u_a, 0.0)
-                        - np.where(design.ib == j, db[0] * design.u_b, 0.0)
-                    )
-                )
-        return np.vstack(rows)
+    return np.vstack(rows)
+
+
+def _pass_jacobian(model: Parameterisation, th: np.ndarray, design: Design) -> np.ndarray:
+    return np.vstack([np.full(design.n, math.exp(th[1])), model.alpha(th, design)])
 
 
 def parameterisation(
@@ -429,10 +445,20 @@ def parameterisation(
     ('sigma_s', 'delta_s', 'kappa')
     """
     require_design(design, "parameterisation")
-    kappa = ("kappa", True, LOG_KAPPA_BOUNDS)
-    if design.decision == "pass":
-        spec = [("sigma_s", False, SIGMA_S_BOUNDS), ("delta_s", True, LOG_DELTA_S_BOUNDS), kappa]
-        return _build(design.decision, None, spec)
+    return drive_of(design.decision).parameterise(design, delta, reference_actor)
+
+
+def _pass_parameters(
+    design: Design, delta: str | None, reference_actor: str | None
+) -> Parameterisation:
+    spec = [("sigma_s", False, SIGMA_S_BOUNDS), ("delta_s", True, LOG_DELTA_S_BOUNDS), _KAPPA]
+    return _build(design.decision, None, spec)
+
+
+def _pickup_parameters(
+    design: Design, delta: str | None, reference_actor: str | None
+) -> Parameterisation:
+    kappa = _KAPPA
     if delta not in DELTA_MODES:
         raise InputError(f"delta: expected one of {list(DELTA_MODES)}, got {delta!r}")
     spec = [("sigma", True, LOG_SIGMA_BOUNDS)]
@@ -690,23 +716,29 @@ def check_identifiable(design: Design, group: str = "all") -> list[str]:
     holder starts to pass
     """
     require_design(design, "check_identifiable")
-    if design.decision == "pass":
-        known = design.scored
-        n, k = int(known.sum()), int(design.y[known].sum())
-        what = f"sigma_s, delta_s and kappa are not identifiable in group {group!r}"
-        if n == 0:
-            raise NotIdentifiableError(f"{what}: it has no pass decision")
-        if k == 0:
-            raise NotIdentifiableError(
-                f"{what}: none of its {n} picked-up discs was passed, so nothing shows at "
-                "which distance the holder starts to pass"
-            )
-        if k == n:
-            raise NotIdentifiableError(
-                f"{what}: all of its {n} picked-up discs were passed, so nothing shows at "
-                "which distance the holder stops passing"
-            )
-        return []
+    return drive_of(design.decision).identifiable(design, group)
+
+
+def _pass_identifiable(design: Design, group: str) -> list[str]:
+    known = design.scored
+    n, k = int(known.sum()), int(design.y[known].sum())
+    what = f"sigma_s, delta_s and kappa are not identifiable in group {group!r}"
+    if n == 0:
+        raise NotIdentifiableError(f"{what}: it has no pass decision")
+    if k == 0:
+        raise NotIdentifiableError(
+            f"{what}: none of its {n} picked-up discs was passed, so nothing shows at "
+            "which distance the holder starts to pass"
+        )
+    if k == n:
+        raise NotIdentifiableError(
+            f"{what}: all of its {n} picked-up discs were passed, so nothing shows at "
+            "which distance the holder stops passing"
+        )
+    return []
+
+
+def _pickup_identifiable(design: Design, group: str) -> list[str]:
     known = design.scored
     what = f"the pick-up drive (sigma, delta, kappa) is not identifiable in group {group!r}"
     if not known.any():
@@ -731,3 +763,100 @@ def check_identifiable(design: Design, group: str = "all") -> list[str]:
             "the hands' distances"
         )
     return single
+
+
+@dataclass(frozen=True)
+class DriveModel:
+    """What the likelihood does differently for each decision (one per :class:`DecisionKind`).
+
+    Attributes
+    ----------
+    kind : DecisionKind
+        The decision.
+    design : callable
+        ``design(table, params)``: the :class:`Design` of a decision table.
+    inputs : tuple of str
+        The :class:`Design` covariates the drive reads (a row is scored where they are known).
+    parameterise : callable
+        ``parameterise(design, delta, reference_actor)``: the :class:`Parameterisation`.
+    alpha, jacobian : callable
+        ``(model, theta, design)``: the drives for candidate rows of ``theta``, and their
+        derivatives for one ``theta``.
+    identifiable : callable
+        ``identifiable(design, group)``: :func:`check_identifiable` for this decision.
+    """
+
+    kind: DecisionKind
+    design: Callable[[pd.DataFrame, DecisionParams | None], Design]
+    inputs: tuple[str, ...]
+    parameterise: Callable[[Design, str | None, str | None], Parameterisation]
+    alpha: Callable[[Parameterisation, np.ndarray, Design], np.ndarray]
+    jacobian: Callable[[Parameterisation, np.ndarray, Design], np.ndarray]
+    identifiable: Callable[[Design, str], list[str]]
+
+
+DRIVES: dict[str, DriveModel] = {
+    PICKUP.name: DriveModel(
+        PICKUP,
+        pickup_design,
+        ("u_a", "u_b"),
+        _pickup_parameters,
+        _pickup_alpha,
+        _pickup_jacobian,
+        _pickup_identifiable,
+    ),
+    PASS.name: DriveModel(
+        PASS, pass_design, ("v",), _pass_parameters, _pass_alpha, _pass_jacobian, _pass_identifiable
+    ),
+}
+
+
+def drive_of(decision: str | DecisionKind) -> DriveModel:
+    """The :class:`DriveModel` of a decision (by name or :class:`DecisionKind`).
+
+    Raises
+    ------
+    InputError
+        For another decision.
+
+    Examples
+    --------
+    >>> drive_of("pass").inputs
+    ('v',)
+    """
+    return DRIVES[decision_kind(decision).name]
+
+
+def decision_design(
+    table: pd.DataFrame, decision: str | DecisionKind, params: DecisionParams | None = None
+) -> Design:
+    """The :class:`Design` of a pick-up or pass decision table.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        A decision table of ``decision``.
+    decision : {"pickup", "pass"} or DecisionKind
+        Which decision.
+    params : DecisionParams, optional
+        The pick-up's height scaling (see :func:`pickup_design`).
+
+    Returns
+    -------
+    Design
+        As :func:`pickup_design` or :func:`pass_design`.
+
+    Raises
+    ------
+    InputError
+        For another decision, a missing column or a non-positive body size.
+
+    Examples
+    --------
+    >>> t = pd.DataFrame({"session_id": ["s"], "block": [1], "trial": [1], "passed": [True],
+    ...     "holder_id": ["p"], "holder_side": ["A"], "holder_rest_target_distance": [0.9],
+    ...     "arm_length_A": [0.5], "arm_length_B": [0.6]})
+    >>> decision_design(t, "pass").decision
+    'pass'
+    """
+    return drive_of(decision).design(table, params)

@@ -22,14 +22,13 @@ import numpy as np
 import pandas as pd
 
 from papa_analysis.errors import InputError, NotIdentifiableError
-from papa_analysis.fit.fit import FitWarning, fit_pass, fit_pickup
+from papa_analysis.fit.fit import FITS, FitWarning
 from papa_analysis.fit.likelihood import (
     Design,
     Parameterisation,
     choice_probability,
+    decision_design,
     parameterisation,
-    pass_design,
-    pickup_design,
 )
 from papa_analysis.geometry import TARGET_COLORS, TaskGeometry
 from papa_analysis.inputs import (
@@ -40,7 +39,7 @@ from papa_analysis.inputs import (
     require_instance,
 )
 from papa_analysis.model.params import DecisionParams
-from papa_analysis.model.sequences import PICKUP, decision_kind, integrate_sequences
+from papa_analysis.model.sequences import PASS, PICKUP, decision_kind, integrate_sequences
 from papa_analysis.parallel import parallel_map, spawn_seeds
 from papa_analysis.plotting import Plot, axes_or_new
 
@@ -124,7 +123,8 @@ def simulate_choices(
     [np.False_, np.True_]
     """
     params = DecisionParams() if params is None else params
-    design = _design(table, decision, params)
+    kind = decision_kind(decision)
+    design = decision_design(table, kind, params)
     model = parameterisation(design, delta)
     theta = theta_from(truth, model)
     x = integrate_sequences(
@@ -133,18 +133,9 @@ def simulate_choices(
     p = choice_probability(math.exp(theta[-1]) * x)
     act = check_random_state(random_state).random(design.n) < p
     out = _in_design_order(table, design)
-    if decision == "pickup":
-        known = out["pickup_side"].notna().to_numpy()
-        out["pickup_side"] = pd.Series(np.where(act, "A", "B"), dtype=object).where(known, None)
-    else:
-        out["passed"] = act
+    # a trial nobody picked up stays without a choice
+    out[kind.label] = kind.labels(act, out[kind.label].notna().to_numpy()).array
     return out
-
-
-def _design(table: pd.DataFrame, decision: str, params: DecisionParams) -> Design:
-    if decision_kind(decision) is PICKUP:
-        return pickup_design(table, params)
-    return pass_design(table)
 
 
 def _in_design_order(table: pd.DataFrame, design: Design) -> pd.DataFrame:
@@ -213,7 +204,6 @@ def synthetic_decisions(
     decision = decision_kind(decision).name
     cov_seed, choice_seed = spawn_seeds(random_state, 2)
     rng = np.random.default_rng(cov_seed)
-    geometry = TaskGeometry()
     heights = rng.normal(1.70, 0.08, (n_sessions, 2)).round(4)
     rows = []
     for s in range(n_sessions):
@@ -235,26 +225,40 @@ def synthetic_decisions(
     table = pd.DataFrame(
         rows, columns=["session_id", "block", "trial", "actor_A", "actor_B", "height_A", "height_B"]
     )
-    n = len(table)
     for side in ("A", "B"):
         table[f"arm_length_{side}"] = (0.332 * table[f"height_{side}"]).round(4)
-    if decision == "pickup":
-        table["hand_disc_distance_A"] = rng.uniform(0.6, 1.5, n)
-        table["hand_disc_distance_B"] = rng.uniform(0.6, 1.5, n)
-        table["pickup_side"] = "A"
-    else:
-        side = np.where(rng.random(n) < 0.5, "A", "B")
-        colors = np.asarray(TARGET_COLORS)[rng.integers(0, 5, n)]
-        table["holder_side"] = side
-        table["holder_id"] = np.where(side == "A", table["actor_A"], table["actor_B"])
-        table["holder_rest_target_distance"] = [
-            round(geometry.rest_distance_to_target(sd, c), 9)
-            for sd, c in zip(side, colors, strict=True)
-        ]
-        table["passed"] = False
+    _SYNTHETIC_COVARIATES[decision](table, rng)
     return simulate_choices(
         table, decision, truth, delta=delta, params=params, random_state=choice_seed
     )
+
+
+def _pickup_covariates(table: pd.DataFrame, rng: np.random.Generator) -> None:
+    n = len(table)
+    table["hand_disc_distance_A"] = rng.uniform(0.6, 1.5, n)
+    table["hand_disc_distance_B"] = rng.uniform(0.6, 1.5, n)
+    table["pickup_side"] = "A"
+
+
+def _pass_covariates(table: pd.DataFrame, rng: np.random.Generator) -> None:
+    n = len(table)
+    geometry = TaskGeometry()
+    side = np.where(rng.random(n) < 0.5, "A", "B")
+    colors = np.asarray(TARGET_COLORS)[rng.integers(0, 5, n)]
+    table["holder_side"] = side
+    table["holder_id"] = np.where(side == "A", table["actor_A"], table["actor_B"])
+    table["holder_rest_target_distance"] = [
+        round(geometry.rest_distance_to_target(sd, c), 9)
+        for sd, c in zip(side, colors, strict=True)
+    ]
+    table["passed"] = False
+
+
+#: Each decision's synthetic covariates (and a placeholder choice), added to a trial table.
+_SYNTHETIC_COVARIATES: dict[str, Callable[[pd.DataFrame, np.random.Generator], None]] = {
+    PICKUP.name: _pickup_covariates,
+    PASS.name: _pass_covariates,
+}
 
 
 @dataclass(frozen=True)
@@ -341,7 +345,7 @@ def _replicate(
     truth_id, rep, truth, simulate, decision, fit_options, seed = item
     sim_seed, fit_seed = seed.spawn(2)
     data = simulate(truth, sim_seed)
-    fit = fit_pickup if decision == "pickup" else fit_pass
+    fit = FITS[decision]
     names = [n for n in truth]
     try:
         with warnings.catch_warnings(record=True) as caught:

@@ -45,6 +45,14 @@ class DecisionKind:
         The decision table's column holding the observed choice.
     actor : str or None
         The column naming the actor who decides (``None``: both actors share the state).
+    parameters : tuple of str
+        The drive's parameters, as the fits name them.
+    choices : tuple
+        The ``label`` column's values for acting and for not acting.
+    choice_dtype : str
+        The pandas dtype of the ``label`` column (``object`` or ``boolean``).
+    height_scaled : bool
+        Whether the drive scales distances by each actor's height (equation 6's ``delta``).
 
     Examples
     --------
@@ -58,6 +66,44 @@ class DecisionKind:
     sequence: tuple[str, ...]
     label: str
     actor: str | None
+    parameters: tuple[str, ...]
+    choices: tuple[object, object]
+    choice_dtype: str
+    height_scaled: bool
+
+    @property
+    def missing(self) -> object:
+        """The ``label`` column's missing value (None or ``pd.NA``)."""
+        return None if self.choice_dtype == "object" else pd.NA
+
+    def labels(self, act: np.ndarray, known: np.ndarray) -> pd.Series:
+        """Choices as the ``label`` column holds them: acting where ``act``, missing where
+        not ``known``.
+
+        Examples
+        --------
+        >>> PICKUP.labels(np.array([True, False]), np.array([True, False])).tolist()
+        ['A', None]
+        """
+        act_value, other = self.choices
+        values = pd.Series(np.where(np.asarray(act, dtype=bool), act_value, other))
+        return values.astype(self.choice_dtype).where(np.asarray(known, dtype=bool), self.missing)
+
+    def observed(self, labels: pd.Series) -> np.ndarray:
+        """The ``label`` column as 1 (acted), 0 (did not) or NaN (unknown).
+
+        Examples
+        --------
+        >>> PASS.observed(pd.Series([True, False, None], dtype="boolean")).tolist()
+        [1.0, 0.0, nan]
+        """
+        values = pd.Series(labels).astype(self.choice_dtype)
+        act_value, other = self.choices
+        return np.where(
+            values.eq(act_value).fillna(False).to_numpy(dtype=bool),
+            1.0,
+            np.where(values.eq(other).fillna(False).to_numpy(dtype=bool), 0.0, np.nan),
+        )
 
 
 PICKUP = DecisionKind(
@@ -67,6 +113,10 @@ PICKUP = DecisionKind(
     sequence=("session_id", "block"),
     label="pickup_side",
     actor=None,
+    parameters=("sigma",),
+    choices=("A", "B"),
+    choice_dtype="object",
+    height_scaled=True,
 )
 PASS = DecisionKind(
     name="pass",
@@ -75,6 +125,10 @@ PASS = DecisionKind(
     sequence=("session_id", "block", "holder_id"),
     label="passed",
     actor="holder_id",
+    parameters=("sigma_s", "delta_s"),
+    choices=(True, False),
+    choice_dtype="boolean",
+    height_scaled=False,
 )
 #: The two decisions by name.
 DECISIONS: dict[str, DecisionKind] = {PICKUP.name: PICKUP, PASS.name: PASS}
