@@ -1,4 +1,6 @@
-"""``papa fit DATA --decision pickup|pass``: estimate the decision model's parameters."""
+"""``papa fit DATA --decision pickup|pass [--scale trial|agent]``: estimate the decision
+model's parameters, on the trial level (maximum likelihood) or on the agent's own scale
+(indirect inference on simulated studies of the data's design, docs/fitting.md)."""
 
 from __future__ import annotations
 
@@ -25,6 +27,21 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("data", help="dataset folder (holding datapackage.json)")
     parser.add_argument(
         "--decision", choices=["pickup", "pass"], required=True, help="which decision"
+    )
+    parser.add_argument(
+        "--scale",
+        choices=["trial", "agent"],
+        default="trial",
+        help="trial: one decision per trial, maximum likelihood (default); agent: the values "
+        "to put into PAPA's continuous decision process, by indirect inference on simulated "
+        "HHI studies of the data's design (pooled, HHI sessions; takes minutes)",
+    )
+    parser.add_argument(
+        "--calibration-studies",
+        type=int,
+        default=3,
+        metavar="N",
+        help="--scale agent: simulated studies per calibration grid point (default 3)",
     )
     parser.add_argument(
         "--by",
@@ -106,6 +123,22 @@ def run(args: argparse.Namespace) -> int:
             raise InputError(
                 f"--height-exponent: expected a finite number, got {args.height_exponent}"
             )
+    if args.scale == "agent":
+        for flag, given in (
+            ("--by", args.by != "pooled"),
+            ("--bootstrap", args.bootstrap != 0),
+            ("--delta", args.delta not in (None, "height")),
+            ("--predictions", args.predictions is not None),
+        ):
+            if given:
+                raise InputError(
+                    f"{flag} applies to --scale trial only: the agent-scale fit is pooled, "
+                    "with intervals from the calibration's simulated studies"
+                )
+        if args.calibration_studies < 2:
+            raise InputError(
+                f"--calibration-studies: expected an integer >= 2, got {args.calibration_studies}"
+            )
     for path in (args.out, args.predictions):
         if path is not None and not path.parent.exists():
             raise InputError(f"--out: the folder {path.parent} does not exist")
@@ -127,7 +160,10 @@ def run(args: argparse.Namespace) -> int:
     with warnings.catch_warnings(), open_executor(args.scheduler) as executor:
         warnings.simplefilter("ignore", FitWarning)
         options["executor"] = executor
-        result = FITS[kind.name](dataset, **options)
+        if args.scale == "agent":
+            result = _agent_scale(dataset, kind.name, args, options)
+        else:
+            result = FITS[kind.name](dataset, **options)
     result.table().to_csv(args.out, index=False)
     if args.predictions is not None:
         result.predictions.to_csv(args.predictions, index=False)
@@ -139,3 +175,23 @@ def run(args: argparse.Namespace) -> int:
     print(summary.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
     print(f"wrote {args.out}")
     return 0
+
+
+def _agent_scale(dataset: object, decision: str, args: argparse.Namespace, options: dict):
+    """Calibrate on simulated studies of the dataset's design, then fit (--scale agent)."""
+    from papa_analysis.fit import calibrate_agent_scale, fit_agent_scale
+    from papa_analysis.model import DecisionParams
+    from papa_analysis.simulate.decision_studies import DecisionStudy
+
+    params = options.get("params", DecisionParams())
+    calibration = calibrate_agent_scale(
+        DecisionStudy.like(dataset),
+        decision=decision,
+        n_replicates=args.calibration_studies,
+        params=params,
+        random_state=args.seed,
+        jobs=args.jobs,
+        executor=options["executor"],
+        progress=options["progress"],
+    )
+    return fit_agent_scale(dataset, calibration)

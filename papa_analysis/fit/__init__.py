@@ -4,6 +4,9 @@
   participant) with Wald or block/session bootstrap intervals, accuracy and
   cross-validated accuracy on held-out blocks (``fit``; the likelihood is in
   ``likelihood``, the optimiser in ``_optimise``, the bootstrap in ``bootstrap``).
+- :func:`calibrate_agent_scale`, :func:`fit_agent_scale`, :func:`auxiliary_statistics`:
+  the same parameters on the agent's own scale (the continuous decision process), by
+  indirect inference on simulated studies (``agent_scale``).
 - :func:`parameter_recovery`, :func:`plot_recovery`, :class:`ModelSimulator`,
   :func:`synthetic_decisions`, :func:`simulate_choices`: simulate with known parameters,
   refit, report bias and coverage (``recovery``).
@@ -11,6 +14,12 @@
 ``docs/fitting.md`` documents the likelihood.
 """
 
+from papa_analysis.fit.agent_scale import (
+    AgentCalibration,
+    auxiliary_statistics,
+    calibrate_agent_scale,
+    fit_agent_scale,
+)
 from papa_analysis.fit.bootstrap import bootstrap_estimates, percentile_intervals, resample_units
 from papa_analysis.fit.fit import FITS, FitResult, FitWarning, fit_pass, fit_pickup
 from papa_analysis.fit.likelihood import (
@@ -40,6 +49,7 @@ from papa_analysis.fit.recovery import (
 __all__ = [
     "DRIVES",
     "FITS",
+    "AgentCalibration",
     "Design",
     "DriveModel",
     "FitResult",
@@ -47,10 +57,13 @@ __all__ = [
     "ModelSimulator",
     "Parameterisation",
     "RecoveryResult",
+    "auxiliary_statistics",
     "bootstrap_estimates",
+    "calibrate_agent_scale",
     "check_identifiable",
     "decision_design",
     "drive_of",
+    "fit_agent_scale",
     "fit_pass",
     "fit_pickup",
     "log_likelihood",

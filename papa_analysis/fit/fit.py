@@ -125,6 +125,10 @@ class FitResult:
         ``converged`` (empty without bootstrap).
     warnings : tuple of str
         Every warning issued.
+    scale : {"trial", "agent"}
+        ``trial``: the maximum-likelihood fit of one decision per trial
+        (:func:`fit_pickup`, :func:`fit_pass`); ``agent``: the parameters of the continuous
+        decision process (:func:`papa_analysis.fit.agent_scale.fit_agent_scale`).
     """
 
     decision: str
@@ -136,6 +140,7 @@ class FitResult:
     cv: pd.DataFrame
     bootstrap: pd.DataFrame
     warnings: tuple[str, ...]
+    scale: str = "trial"
 
     def table(self) -> pd.DataFrame:
         """Estimates joined with their group's summary (what ``papa fit --out`` writes).
@@ -143,15 +148,16 @@ class FitResult:
         Returns
         -------
         pandas.DataFrame
-            ``group``, ``decision``, ``by``, ``delta``, the other columns of
+            ``group``, ``decision``, ``scale``, ``by``, ``delta``, the other columns of
             :attr:`estimates`, then the summary's. A skipped group has one row with missing
             estimates and its ``note``.
         """
         out = self.summary.merge(self.estimates, on="group", how="left")
         out = out[list(ESTIMATE_COLUMNS) + [c for c in SUMMARY_COLUMNS if c != "group"]]
         out.insert(1, "decision", self.decision)
-        out.insert(2, "by", self.by)
-        out.insert(3, "delta", self.delta or "")
+        out.insert(2, "scale", self.scale)
+        out.insert(3, "by", self.by)
+        out.insert(4, "delta", self.delta or "")
         return out
 
 
@@ -173,7 +179,12 @@ def fit_pickup(
     executor: Any = None,
     progress: bool = False,
 ) -> FitResult:
-    """Estimate sigma and delta of the pick-up drive (6) from observed pick-ups.
+    """Estimate sigma and delta of the pick-up drive (6) on the trial level.
+
+    One decision per trial: the state integrates one model update from the hands at the
+    disc's appearance. These are not the parameters of an agent that re-decides at every
+    update; for those see :func:`papa_analysis.fit.agent_scale.fit_agent_scale`
+    (``docs/fitting.md``).
 
     Parameters
     ----------
@@ -287,7 +298,10 @@ def fit_pass(
     executor: Any = None,
     progress: bool = False,
 ) -> FitResult:
-    """Estimate sigma_s and delta_s of the pass drive (4) from observed pass decisions.
+    """Estimate sigma_s and delta_s of the pass drive (4) on the trial level.
+
+    One decision per trial, as :func:`fit_pickup`; the agent's own scale is
+    :func:`papa_analysis.fit.agent_scale.fit_agent_scale`.
 
     Parameters
     ----------
