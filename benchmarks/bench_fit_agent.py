@@ -7,7 +7,7 @@ parameters (:class:`papa_analysis.simulate.decision_studies.DecisionStudy`):
 
 1. pick-up: sigma in {2.0, 2.8, 4.0}; one calibration (grid 1.5-6.0, 5 points x 3 studies)
    shared by all replicates;
-2. pass: (sigma_s, delta_s) in {1.35, 1.50} x {3, 6}; one calibration (3 x 3 grid x 2).
+2. pass: (sigma_s, delta_s) in {1.35, 1.50} x {3, 6}; one calibration (3 x 3 grid x 3).
 
 Each replicate is a fresh study; it is fitted by :func:`fit_agent_scale` and, as the
 baseline measured in the same run, by the trial-level maximum-likelihood fit
@@ -137,7 +137,7 @@ def main() -> None:
                 {"sigma_s": s, "delta_s": d}
                 for s, d in itertools.product((1.3, 1.45, 1.6), (2, 4, 8))
             ],
-            2,
+            3,
             max(args.replicates * 2 // 3, 4),
             args.jobs,
             SEED + 7,

@@ -14,7 +14,9 @@ simulator's continuous decision process, reproduces the data's *auxiliary statis
   ``1 / sigma``);
 - pass: the same regression of the holder's choice on ``d_gs / R_s`` and on its previous
   pass decision; the statistics are the *threshold* ``-b_0 / b_v`` (where the holder passes
-  half the time: ``sigma_s``) and the hysteresis width ``b_prev / b_v`` (``~ 1 / delta_s``).
+  half the time: ``sigma_s``), the hysteresis width ``b_prev / b_v`` (``~ 1 / delta_s``)
+  and ``log b_v`` (the drive noise is a fixed share of ``delta_s (sigma_s - v)``, so the
+  choice steepens with ``delta_s``).
 
 :func:`calibrate_agent_scale` simulates studies of the data's design on a grid of parameter
 values (any ``simulate(truth, random_state)`` returning a dataset, e.g.
@@ -132,11 +134,17 @@ def _hand_distances(dataset: Any, table: pd.DataFrame, delay_s: float) -> dict[s
     return out
 
 
+def _decisions(
+    dataset: Any, kind: DecisionKind, conditions: Sequence[str] | None, params: DecisionParams
+) -> tuple[pd.DataFrame, Design]:
+    table = decision_table(dataset, kind.name, conditions=conditions)
+    return table, decision_design(table, kind, params)
+
+
 def _pickup_statistics(
     dataset: Any, conditions: Sequence[str] | None, params: DecisionParams
 ) -> dict[str, float]:
-    table = decision_table(dataset, PICKUP.name, conditions=conditions)
-    design = decision_design(table, PICKUP, params)
+    table, design = _decisions(dataset, PICKUP, conditions, params)
     # the design's rows are in sequence order: the table's rows in the same order
     order = table.astype({"session_id": str}).sort_values(
         ["session_id", "block", "trial"], kind="stable"
@@ -157,10 +165,13 @@ def _pickup_statistics(
 def _pass_statistics(
     dataset: Any, conditions: Sequence[str] | None, params: DecisionParams
 ) -> dict[str, float]:
-    table = decision_table(dataset, PASS.name, conditions=conditions)
-    design = decision_design(table, PASS, params)
+    _, design = _decisions(dataset, PASS, conditions, params)
     b = _regression(design.y, design.v, _previous_choice(design), "pass")
-    return {"threshold": -b[0] / b[1], "hysteresis_width": b[2] / abs(b[1])}
+    return {
+        "threshold": -b[0] / b[1],
+        "hysteresis_width": b[2] / abs(b[1]),
+        "log_distance_slope": math.log(max(b[1], 1e-6)),
+    }
 
 
 #: Delays after a disc's appearance at which the pick-up statistics read the hands (s):
@@ -213,8 +224,8 @@ def auxiliary_statistics(
     -------
     pandas.Series
         Pick-up: ``log_distance_slope_<ms>ms``, the log of how steeply the choice follows
-        the drive covariate at each of :data:`PICKUP_DELAYS_S`; pass: ``threshold`` and
-        ``hysteresis_width``.
+        the drive covariate at each of :data:`PICKUP_DELAYS_S`; pass: ``threshold``,
+        ``hysteresis_width`` and ``log_distance_slope``.
 
     Raises
     ------
@@ -226,10 +237,9 @@ def auxiliary_statistics(
     Examples
     --------
     >>> from papa_analysis.io import load_dataset
-    >>> stats = auxiliary_statistics(load_dataset("tests/data/example-dataset"), "pass",
-    ...                              conditions=None)
+    >>> stats = auxiliary_statistics(load_dataset("tests/data/example-dataset"), conditions=None)
     >>> stats.index.tolist()
-    ['threshold', 'hysteresis_width']
+    ['log_distance_slope_350ms', 'log_distance_slope_500ms']
     """
     kind = decision_kind(decision)
     require_dataset(data, "auxiliary_statistics: data")

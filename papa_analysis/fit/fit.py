@@ -148,16 +148,16 @@ class FitResult:
         Returns
         -------
         pandas.DataFrame
-            ``group``, ``decision``, ``scale``, ``by``, ``delta``, the other columns of
+            ``group``, ``decision``, ``by``, ``delta``, ``scale``, the other columns of
             :attr:`estimates`, then the summary's. A skipped group has one row with missing
             estimates and its ``note``.
         """
         out = self.summary.merge(self.estimates, on="group", how="left")
         out = out[list(ESTIMATE_COLUMNS) + [c for c in SUMMARY_COLUMNS if c != "group"]]
         out.insert(1, "decision", self.decision)
-        out.insert(2, "scale", self.scale)
-        out.insert(3, "by", self.by)
-        out.insert(4, "delta", self.delta or "")
+        out.insert(2, "by", self.by)
+        out.insert(3, "delta", self.delta or "")
+        out.insert(4, "scale", self.scale)
         return out
 
 
@@ -261,24 +261,7 @@ def fit_pickup(
     if delta not in DELTA_MODES:
         raise InputError(f"delta: expected one of {list(DELTA_MODES)}, got {delta!r}")
     return _fit(
-        _Options(
-            decision=PICKUP.name,
-            by=by,
-            delta=delta,
-            bootstrap=bootstrap,
-            resample=resample,
-            ci_level=ci_level,
-            cv_folds=cv_folds,
-            n_starts=n_starts,
-            reference_actor=reference_actor,
-            params=DecisionParams() if params is None else params,
-            jobs=jobs,
-            executor=executor,
-            progress=progress,
-        ),
-        data,
-        conditions,
-        random_state,
+        _options(PICKUP.name, delta, reference_actor, locals()), data, conditions, random_state
     )
 
 
@@ -345,26 +328,7 @@ def fit_pass(
     >>> result.estimates[["parameter", "estimate"]].round(2).values.tolist()
     [['sigma_s', 1.45], ['delta_s', 3.93], ['kappa', 6.99]]
     """
-    return _fit(
-        _Options(
-            decision=PASS.name,
-            by=by,
-            delta=None,
-            bootstrap=bootstrap,
-            resample=resample,
-            ci_level=ci_level,
-            cv_folds=cv_folds,
-            n_starts=n_starts,
-            reference_actor=None,
-            params=DecisionParams() if params is None else params,
-            jobs=jobs,
-            executor=executor,
-            progress=progress,
-        ),
-        data,
-        conditions,
-        random_state,
-    )
+    return _fit(_options(PASS.name, None, None, locals()), data, conditions, random_state)
 
 
 #: The maximum-likelihood fit of each decision, by name.
@@ -384,6 +348,34 @@ def _groups(table: pd.DataFrame, decision: str, by: str) -> list[tuple[str, pd.D
     # one state for the pair: a participant's fit takes every trial it stood in
     a, b = table["actor_A"].astype(str), table["actor_B"].astype(str)
     return [(p, table[(a == p) | (b == p)]) for p in sorted(set(a) | set(b))]
+
+
+#: The options fit_pickup and fit_pass share, passed to _Options by name.
+_SHARED_OPTIONS = (
+    "by",
+    "bootstrap",
+    "resample",
+    "ci_level",
+    "cv_folds",
+    "n_starts",
+    "jobs",
+    "executor",
+    "progress",
+)
+
+
+def _options(
+    decision: str, delta: str | None, reference_actor: str | None, given: dict[str, Any]
+) -> _Options:
+    """The :class:`_Options` of one fit from its function's arguments (``locals()``)."""
+    params = given["params"]
+    return _Options(
+        decision=decision,
+        delta=delta,
+        reference_actor=reference_actor,
+        params=DecisionParams() if params is None else params,
+        **{name: given[name] for name in _SHARED_OPTIONS},
+    )
 
 
 @dataclass(frozen=True)

@@ -111,7 +111,7 @@ class DecisionStudy:
         --------
         >>> from papa_analysis.io import load_dataset
         >>> DecisionStudy.like(load_dataset("tests/data/example-dataset")).n_hhi
-        2
+        1
         """
         require_dataset(dataset, "DecisionStudy.like: dataset")
         config = StudyConfig() if config is None else config

@@ -127,6 +127,11 @@ def test_height_exponent_is_passed_to_the_fit(study, tmp_path):
             "fixes gamma, which --delta exponent fits",
         ),
         (["--decision", "pickup", "--height-exponent", "nan"], "expected a finite number, got nan"),
+        (["--decision", "pickup", "--scale", "agent", "--by", "pair"], "--scale trial only"),
+        (
+            ["--decision", "pass", "--scale", "agent", "--calibration-studies", "1"],
+            "expected an integer >= 2",
+        ),
     ],
 )
 def test_errors_are_one_clear_line(study, tmp_path, capsys, extra, message):
@@ -138,3 +143,16 @@ def test_missing_output_folder_is_named(study, tmp_path, capsys):
     out = tmp_path / "missing" / "x.csv"
     assert main(["fit", str(study), "--decision", "pickup", "--out", str(out)]) == 1
     assert "does not exist" in capsys.readouterr().err
+
+
+def test_fit_on_the_agent_scale(study, tmp_path, capsys):
+    """--scale agent calibrates on simulated studies of the data's design and writes the
+    agent-scale estimate (the recovery itself is tests/fit/test_agent_scale.py)."""
+    out = tmp_path / "agent.csv"
+    args = ["fit", str(study), "--decision", "pickup", "--scale", "agent"]
+    assert main([*args, "--calibration-studies", "2", "--no-progress", "--out", str(out)]) == 0
+    table = pd.read_csv(out)
+    assert table["scale"].tolist() == ["agent"]
+    assert table["parameter"].tolist() == ["sigma"]
+    assert table["ci_method"].tolist() == ["indirect-inference"]
+    assert table["estimate"].iloc[0] > 0

@@ -88,7 +88,7 @@ def test_groups():
     holders = fit_pass(passes, by="participant", **few)
     assert holders.summary["n_decisions"].sum() == 240
     table_out = holders.table()
-    assert list(table_out.columns[:4]) == ["group", "decision", "by", "delta"]
+    assert list(table_out.columns[:5]) == ["group", "decision", "by", "delta", "scale"]
 
 
 def test_degenerate_data_raise_a_clear_error():
