@@ -15,7 +15,8 @@ baseline measured in the same run, by the trial-level maximum-likelihood fit
 bias, 95 % interval coverage over replicates (targets, issue 19: |bias| <= 10 %, coverage
 >= 90 %).
 
-Run: .venv/bin/python benchmarks/bench_fit_agent.py [--replicates 10] [--jobs 2]
+Run: .venv/bin/python benchmarks/bench_fit_agent.py [--replicates 10] [--pass-replicates 8]
+[--jobs 2]
 """
 
 from __future__ import annotations
@@ -115,6 +116,9 @@ def recover(decision, truths, grid, n_cal, n_rep, jobs, seed):
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--replicates", type=int, default=10)
+    parser.add_argument(
+        "--pass-replicates", type=int, default=8, help="replicates per pass grid point"
+    )
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--decision", choices=["pickup", "pass", "both"], default="both")
     args = parser.parse_args()
@@ -138,7 +142,7 @@ def main() -> None:
                 for s, d in itertools.product((1.3, 1.45, 1.6), (2, 4, 8))
             ],
             3,
-            max(args.replicates * 2 // 3, 4),
+            args.pass_replicates,
             args.jobs,
             SEED + 7,
         )

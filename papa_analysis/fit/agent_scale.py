@@ -43,7 +43,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 from scipy import optimize
-from scipy.stats import norm
+from scipy.stats import t as student_t
 
 from papa_analysis.decisions.datasets import decision_table
 from papa_analysis.errors import InputError, NotIdentifiableError
@@ -537,7 +537,9 @@ def fit_agent_scale(
     # the weighted (optimal) estimator's covariance; J^-1 Sigma J^-T when exactly identified
     cov_phi = (1.0 + leverage) * np.linalg.inv(jac.T @ w @ jac)
     se_phi = np.sqrt(np.clip(np.diag(cov_phi), 0.0, None))
-    z = float(norm.ppf((1 + level) / 2))
+    # Sigma is estimated from the calibration's residuals: Student's t with their degrees
+    # of freedom, not the normal quantile
+    z = float(student_t.ppf((1 + level) / 2, max(len(runs) - n_terms, 1)))
     value = _from_phi(estimate, names)
     low, high = _from_phi(estimate - z * se_phi, names), _from_phi(estimate + z * se_phi, names)
     lo_grid, hi_grid = runs[list(names)].min().to_numpy(), runs[list(names)].max().to_numpy()
