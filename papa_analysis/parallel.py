@@ -96,21 +96,62 @@ def parallel_map(
         ``[func(item) for item in items]``, in the order of ``items``.
     """
     work: Sequence[T] = list(items)
+    results: list[Any] = [None] * len(work)
+    for index, result in parallel_iter(func, work, jobs=jobs, executor=executor, progress=progress):
+        results[index] = result
+    return results
+
+
+def parallel_iter(
+    func: Callable[[T], R],
+    items: Iterable[T],
+    *,
+    jobs: int | None = 1,
+    executor: Executor | Any | None = None,
+    progress: str | None = None,
+) -> Iterator[tuple[int, R]]:
+    """Apply ``func`` to every item; yield ``(index, result)`` as each task finishes.
+
+    As :func:`parallel_map`, but a result is handed over as soon as it exists and is
+    referenced nowhere else afterwards, so a caller that stores or writes each one and drops
+    it holds only the results not yet consumed. The order of completion depends on the
+    workers; ``index`` (the item's position) lets the caller put results back in order.
+
+    Parameters
+    ----------
+    func, items, jobs, executor, progress
+        As :func:`parallel_map`.
+
+    Yields
+    ------
+    tuple of (int, object)
+        The item's index in ``items`` and ``func(item)``; in input order with one job.
+
+    Examples
+    --------
+    >>> sorted(parallel_iter(abs, [-3, 2], jobs=1))
+    [(0, 3), (1, 2)]
+    """
+    work: Sequence[T] = list(items)
+    n_jobs = default_jobs() if jobs is None else jobs
+    if executor is None and n_jobs < 1:
+        raise InputError(f"parallel_map: jobs must be >= 1, got {n_jobs}")
     bar = tqdm(total=len(work), desc=progress, disable=progress is None, leave=False)
     try:
-        if executor is None:
-            n_jobs = default_jobs() if jobs is None else jobs
-            if n_jobs < 1:
-                raise InputError(f"parallel_map: jobs must be >= 1, got {n_jobs}")
-            if n_jobs == 1 or len(work) <= 1:
-                results = []
-                for item in work:
-                    results.append(func(item))
-                    bar.update()
-                return results
-            with ProcessPoolExecutor(max_workers=min(n_jobs, len(work))) as pool:
-                return _collect(pool, func, work, bar)
-        return _collect(executor, func, work, bar)
+        if executor is not None:
+            yield from _completed(executor, func, work, bar)
+        elif n_jobs == 1 or len(work) <= 1:
+            for index, item in enumerate(work):
+                result = func(item)
+                bar.update()
+                yield index, result
+        else:
+            pool = ProcessPoolExecutor(max_workers=min(n_jobs, len(work)))
+            try:
+                yield from _completed(pool, func, work, bar)
+            finally:
+                # a caller that stops early (an error, Ctrl-C) does not wait for the rest
+                pool.shutdown(wait=True, cancel_futures=True)
     finally:
         bar.close()
 
@@ -184,17 +225,25 @@ def open_executor(scheduler: str | None, *, timeout: float = 10.0) -> Iterator[A
         yield client
 
 
-def _collect(executor: Any, func: Callable[[T], R], work: Sequence[T], bar: tqdm) -> list[R]:
+def _completed(
+    executor: Any, func: Callable[[T], R], work: Sequence[T], bar: tqdm
+) -> Iterator[tuple[int, R]]:
+    """``(index, result)`` as the executor's tasks finish; each future is dropped once read."""
     if hasattr(executor, "gather"):  # a dask.distributed.Client: its futures are not stdlib ones
         from distributed import as_completed as dask_completed
 
         futures = executor.map(func, work, pure=False)
-        for _ in dask_completed(futures):
+        index = {future.key: i for i, future in enumerate(futures)}
+        finished = dask_completed(futures)
+        del futures  # as_completed holds each future until it hands it over
+        for future in finished:
+            result = future.result()
             bar.update()
-        return list(executor.gather(futures))
-    futures = {executor.submit(func, item): i for i, item in enumerate(work)}
-    results: list[Any] = [None] * len(work)
-    for future in as_completed(futures):
-        results[futures[future]] = future.result()
+            yield index[future.key], result
+            future.release()
+        return
+    pending = {executor.submit(func, item): i for i, item in enumerate(work)}
+    for future in as_completed(pending):
+        i = pending.pop(future)
         bar.update()
-    return results
+        yield i, future.result()

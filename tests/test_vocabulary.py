@@ -43,14 +43,17 @@ def test_no_public_function_calls_its_random_state_seed():
     assert named_seed == []
 
 
+LABELLED_PROGRESS = ("papa_analysis.parallel.parallel_map", "papa_analysis.parallel.parallel_iter")
+
+
 @pytest.mark.parametrize("argument", sorted(SHARED_DEFAULTS))
 def test_jobs_executor_and_progress_have_one_default(argument):
-    # parallel_map's progress is the label its callers choose, not the public switch
+    # the engine's progress is the label its callers choose, not the public switch
     found = {
         k: inspect.signature(f).parameters[argument].default
         for k, f in PUBLIC.items()
         if argument in inspect.signature(f).parameters
-        and not (k == "papa_analysis.parallel.parallel_map" and argument == "progress")
+        and not (k in LABELLED_PROGRESS and argument == "progress")
     }
     assert found, argument
     assert {k: v for k, v in found.items() if v != SHARED_DEFAULTS[argument]} == {}

@@ -62,11 +62,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Simulate, save, and print a one-line summary; 0 on success."""
-    from papa_analysis.io import save_dataset
+    """Simulate into the dataset folder session by session; print a one-line summary."""
     from papa_analysis.io.save import check_target
     from papa_analysis.parallel import open_executor
-    from papa_analysis.simulate import StudyConfig, simulate_study
+    from papa_analysis.simulate import StudyConfig, save_simulated_study
 
     check_target(args.out, overwrite=args.overwrite, flag="--overwrite")
     base = StudyConfig()
@@ -75,8 +74,11 @@ def run(args: argparse.Namespace) -> int:
     )
     config = replace(base, protocol=protocol)
     start = time.perf_counter()
+    # Each session is written as soon as it is simulated (memory stays flat in the number
+    # of sessions); the folder appears at --out only when complete.
     with open_executor(args.scheduler) as executor:
-        dataset = simulate_study(
+        saved = save_simulated_study(
+            args.out,
             n_hhi=args.hhi,
             n_deception=args.hai_deception,
             n_informed=args.hai_informed,
@@ -86,15 +88,13 @@ def run(args: argparse.Namespace) -> int:
             executor=executor,
             progress=True,
             name=args.name,
+            format=args.format,
+            overwrite=args.overwrite,
         )
     elapsed = time.perf_counter() - start
-    # The simulator's tables are valid by construction (tests/simulate validates them).
-    path = save_dataset(
-        dataset, args.out, format=args.format, overwrite=args.overwrite, validate=False
-    )
     print(
-        f"{path}: {len(dataset.sessions)} sessions, {len(dataset.trials):,} trials, "
-        f"{len(dataset.frames):,} frame rows simulated in {elapsed:.1f} s "
-        f"(seed {dataset.meta.provenance['seed']})"
+        f"{saved.path}: {len(saved.tables['sessions'])} sessions, "
+        f"{len(saved.tables['trials']):,} trials, {saved.frame_rows:,} frame rows simulated "
+        f"and saved in {elapsed:.1f} s (seed {saved.meta.provenance['seed']})"
     )
     return 0

@@ -15,6 +15,7 @@ import shutil
 import tempfile
 import uuid
 from collections import deque
+from collections.abc import Mapping
 from concurrent.futures import Future, ThreadPoolExecutor
 from pathlib import Path
 from typing import Literal
@@ -25,13 +26,13 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from papa_analysis.errors import InputError
-from papa_analysis.io.dataset import Dataset
+from papa_analysis.io.dataset import Dataset, DatasetMeta
 from papa_analysis.io.integrity import FileRecord
 from papa_analysis.io.load import typed_tables
 from papa_analysis.io.package import DESCRIPTOR, Resource, descriptor_json
 from papa_analysis.io.paths import as_path
 from papa_analysis.io.problems import DatasetError
-from papa_analysis.schema import table_schema
+from papa_analysis.schema import TABLES, table_schema
 
 NAME_RE = re.compile(r"^[a-z0-9][a-z0-9._-]*$")
 #: Stored order of frames: the order the time checks and the per-trial analyses read them in.
@@ -116,23 +117,161 @@ def save_dataset(
             raise DatasetError(f"{dataset.meta.name} (in memory)", problems)
     else:
         typed = dataset.tables()
-    target.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}{NEW_TAG}", dir=target.parent))
-    try:
+    with DatasetWriter(target, format=format, overwrite=overwrite) as writer:
+        frames = typed.pop("frames")
+        for session, part in frames.groupby("session_id", observed=True, sort=True):
+            writer.add_frames(str(session), part)
+        return writer.commit(dataset.meta, typed)
+
+
+class DatasetWriter:
+    """Write a dataset folder one session's frames at a time, swapped in whole at the end.
+
+    :func:`save_dataset` writes through it; the simulator uses it to write each session as
+    soon as it is simulated, so a study never has to fit in memory. Everything goes to a
+    hidden folder beside ``path``; :meth:`commit` writes the small tables and the descriptor
+    last and swaps the folder in as :func:`save_dataset` describes. Leaving the ``with``
+    block without a commit (an exception, an interrupted simulation) deletes the hidden
+    folder, and an existing dataset at ``path`` is left untouched.
+
+    Parameters
+    ----------
+    path : str or Path
+        Folder to create (checked at once with :func:`check_target`, so a refusal costs
+        nothing).
+    format : {"parquet", "csv"}
+        File format of the tables.
+    overwrite : bool
+        Replace an existing dataset at ``path`` (never any other folder).
+
+    Raises
+    ------
+    InputError
+        If ``format`` is unknown or ``path`` may not be written.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from papa_analysis.io import load_dataset
+    >>> ds = load_dataset("tests/data/example-dataset")
+    >>> with DatasetWriter(tempfile.mkdtemp() + "/copy") as writer:
+    ...     for session, part in ds.frames.groupby("session_id", observed=True):
+    ...         writer.add_frames(str(session), part)
+    ...     tables = {n: t for n, t in ds.tables().items() if n != "frames"}
+    ...     out = writer.commit(ds.meta, tables)
+    >>> sorted(p.name for p in (out / "frames").iterdir())
+    ['session_id=S01.parquet', 'session_id=S02.parquet']
+    """
+
+    def __init__(
+        self,
+        path: str | Path,
+        *,
+        format: Literal["parquet", "csv"] = "parquet",
+        overwrite: bool = False,
+    ) -> None:
+        if format not in ("parquet", "csv"):
+            raise InputError(f"DatasetWriter: format must be 'parquet' or 'csv', got {format!r}")
+        self._target = check_target(path, overwrite=overwrite)
+        self._format = format
+        self._tmp: Path | None = None
+        self._pool: ThreadPoolExecutor | None = None
+        self._writing: deque[tuple[str, str, Future[FileRecord]]] = deque()
+        #: session id -> (file, record) of every frames file written
+        self._frames: dict[str, tuple[str, FileRecord]] = {}
+
+    def __enter__(self) -> DatasetWriter:
+        self._target.parent.mkdir(parents=True, exist_ok=True)
+        tmp = Path(
+            tempfile.mkdtemp(prefix=f".{self._target.name}{NEW_TAG}", dir=self._target.parent)
+        )
+        self._tmp = tmp
         # mkdtemp makes the folder private (0o700); the dataset gets a new folder's usual mode
         tmp.chmod(_new_folder_mode())
-        resources = _write_tables(typed, tmp, format)
+        (tmp / "frames").mkdir()
+        # Parquet encoding releases the GIL: a session is written while the caller prepares
+        # the next, and no more than two wait in memory.
+        self._pool = ThreadPoolExecutor(max_workers=2)
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(wait=True, cancel_futures=True)
+            self._pool = None
+        if self._tmp is not None:  # not committed
+            shutil.rmtree(self._tmp, ignore_errors=True)
+            self._tmp = None
+
+    def add_frames(self, session_id: str, frames: pd.DataFrame) -> None:
+        """Write one session's frames (``frames/session_id=<id>.<format>``).
+
+        The rows are stored sorted by block, trial, point and time; sessions may come in any
+        order (the descriptor lists them by session id).
+
+        Raises
+        ------
+        InputError
+            If the session was added already or the writer is not open.
+        """
+        if self._tmp is None or self._pool is None:
+            raise InputError("DatasetWriter.add_frames: use the writer in a with block")
+        rel = f"frames/session_id={session_id}.{self._format}"
+        if session_id in self._frames or any(s == session_id for s, _, _ in self._writing):
+            raise InputError(
+                f"DatasetWriter: the frames of session {session_id!r} were added twice"
+            )
+        frames = _schema_order(frames, "frames")
+        if not _in_order(frames, FRAME_ORDER):
+            frames = frames.sort_values(FRAME_ORDER, kind="stable")
+        future = self._pool.submit(_write_recorded, frames, self._tmp / rel, self._format)
+        self._writing.append((session_id, rel, future))
+        while len(self._writing) >= 2:
+            self._collect()
+
+    def commit(self, meta: DatasetMeta, tables: Mapping[str, pd.DataFrame]) -> Path:
+        """Write the other tables and the descriptor, then swap the folder in.
+
+        Parameters
+        ----------
+        meta : DatasetMeta
+            Name, geometry, sampling and provenance.
+        tables : mapping of str to DataFrame
+            Every table but frames (participants, sessions, blocks, trials, and optionally
+            questionnaire).
+
+        Returns
+        -------
+        Path
+            The dataset folder.
+        """
+        if self._tmp is None:
+            raise InputError("DatasetWriter.commit: use the writer in a with block, once")
+        while self._writing:
+            self._collect()
+        tmp = self._tmp
+        files = [self._frames[session] for session in sorted(self._frames)]
+        frames = Resource("frames", tuple(rel for rel, _ in files), self._format, dict(files))
+        resources: dict[str, Resource] = {}
+        for name in (n for n in TABLES if n in tables or n == "frames"):
+            if name == "frames":
+                resources[name] = frames
+                continue
+            rel = f"{name}.{self._format}"
+            record = _write_recorded(_schema_order(tables[name], name), tmp / rel, self._format)
+            resources[name] = Resource(name, (rel,), self._format, {rel: record})
         schemas = {name: table_schema(name).to_json() for name in resources}
         # the descriptor is written last: a folder that has one holds every table file
         (tmp / DESCRIPTOR).write_text(
-            json.dumps(descriptor_json(dataset.meta, resources, schemas), indent=2) + "\n",
+            json.dumps(descriptor_json(meta, resources, schemas), indent=2) + "\n",
             encoding="utf-8",
         )
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
-    _swap_in(tmp, target)
-    return target
+        self._tmp = None
+        _swap_in(tmp, self._target)
+        return self._target
+
+    def _collect(self) -> None:
+        session, rel, future = self._writing.popleft()
+        self._frames[session] = (rel, future.result())
 
 
 def check_target(path: str | Path, *, overwrite: bool, flag: str = "overwrite=True") -> Path:
@@ -268,40 +407,11 @@ def _new_folder_mode() -> int:
     return 0o777 & ~umask
 
 
-def _write_tables(tables: dict[str, pd.DataFrame], folder: Path, fmt: str) -> dict[str, Resource]:
-    resources: dict[str, Resource] = {}
-    for name, df in tables.items():
-        columns = [c for c in table_schema(name).field_names if c in df.columns]
-        columns += [c for c in df.columns if c not in columns]
-        df = df[columns]
-        if name == "frames":
-            records = _write_frames(df, folder, fmt)
-        else:
-            rel = f"{name}.{fmt}"
-            records = {rel: _write_recorded(df, folder / rel, fmt)}
-        resources[name] = Resource(name, tuple(records), fmt, records)
-    return resources
-
-
-def _write_frames(df: pd.DataFrame, folder: Path, fmt: str) -> dict[str, FileRecord]:
-    """One file per session, sorted by ``FRAME_ORDER``; returns each file's record."""
-    (folder / "frames").mkdir()
-    paths: list[str] = []
-    records: list[FileRecord] = []
-    # Parquet encoding releases the GIL: two sessions are written at a time, and no more
-    # are held in memory at once.
-    with ThreadPoolExecutor(max_workers=2) as pool:
-        writing: deque[Future[FileRecord]] = deque()
-        for session, part in df.groupby("session_id", observed=True, sort=True):
-            if not _in_order(part, FRAME_ORDER):
-                part = part.sort_values(FRAME_ORDER, kind="stable")
-            rel = f"frames/session_id={session}.{fmt}"
-            writing.append(pool.submit(_write_recorded, part, folder / rel, fmt))
-            paths.append(rel)
-            if len(writing) == 2:
-                records.append(writing.popleft().result())
-        records += [future.result() for future in writing]
-    return dict(zip(paths, records, strict=True))
+def _schema_order(df: pd.DataFrame, name: str) -> pd.DataFrame:
+    """``df`` with its schema's columns first, in schema order, then any others."""
+    columns = [c for c in table_schema(name).field_names if c in df.columns]
+    columns += [c for c in df.columns if c not in columns]
+    return df[columns]
 
 
 def _write_recorded(df: pd.DataFrame, path: Path, fmt: str) -> FileRecord:

@@ -9,7 +9,7 @@ from typing import Any
 
 from papa_analysis import __version__
 from papa_analysis.inputs import RandomState, check_integer, check_random_state, is_integer
-from papa_analysis.io import load_dataset, save_dataset
+from papa_analysis.io import load_dataset
 from papa_analysis.report.runner import Context, ReportResult, Stage, build_report
 from papa_analysis.report.sections import decisions, hai, model, movement, passes, published
 
@@ -102,7 +102,7 @@ def ensure_default_study(
     simulator invalidates it. ``jobs`` is as in :func:`papa_analysis.simulate.simulate_study`.
     Returns True when it simulated.
     """
-    from papa_analysis.simulate import simulate_study  # the report itself never needs it
+    from papa_analysis.simulate import save_simulated_study  # the report never needs it
 
     target = Path(path)
     stamp = target.with_name(target.name + ".stamp.json")
@@ -114,10 +114,15 @@ def ensure_default_study(
                 return False
         except json.JSONDecodeError:
             pass  # a damaged stamp only means simulating again
-    dataset = simulate_study(
-        random_state=seed, jobs=jobs, executor=executor, progress=True, name="default-study"
+    save_simulated_study(
+        target,
+        random_state=seed,
+        jobs=jobs,
+        executor=executor,
+        progress=True,
+        name="default-study",
+        overwrite=True,
     )
-    save_dataset(dataset, target, overwrite=True, validate=False)
     stamp.write_text(json.dumps(wanted, indent=2) + "\n")
     return True
 

@@ -1,7 +1,9 @@
 """Simulated studies: the PAPA model driving two actors through the study's protocol.
 
 ``simulate_study`` and ``simulate_session`` return :class:`papa_analysis.io.Dataset`
-objects in exactly the recorded format (``meta.simulated`` is True). ``actors`` defines PAPA
+objects in exactly the recorded format (``meta.simulated`` is True);
+``save_simulated_study`` writes the same study straight to a dataset folder, one session at
+a time, so memory stays flat in the number of sessions. ``actors`` defines PAPA
 and the simulated-human population, ``protocol`` the blocks, trials, timing and pass
 points, ``kernel`` the compiled per-update loop, ``tables`` the conversion to tidy tables.
 See ``docs/simulation.md`` for every default and its source.
@@ -11,7 +13,9 @@ from papa_analysis.simulate.actors import ActorParams, HumanPopulation, NoisePar
 from papa_analysis.simulate.protocol import Protocol, pass_points, trial_schedule
 from papa_analysis.simulate.study import (
     CONDITIONS,
+    SavedStudy,
     StudyConfig,
+    save_simulated_study,
     simulate_block,
     simulate_session,
     simulate_study,
@@ -23,9 +27,11 @@ __all__ = [
     "HumanPopulation",
     "NoiseParams",
     "Protocol",
+    "SavedStudy",
     "StudyConfig",
     "papa_actor",
     "pass_points",
+    "save_simulated_study",
     "simulate_block",
     "simulate_session",
     "simulate_study",

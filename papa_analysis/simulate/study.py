@@ -11,7 +11,8 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from pathlib import Path
+from typing import Any, Literal
 
 import numpy as np
 import pandas as pd
@@ -28,7 +29,8 @@ from papa_analysis.inputs import (
     seed_sequence,
 )
 from papa_analysis.io.dataset import Dataset, DatasetMeta
-from papa_analysis.parallel import parallel_map, spawn_seeds
+from papa_analysis.io.save import DatasetWriter
+from papa_analysis.parallel import parallel_iter, parallel_map, spawn_seeds
 from papa_analysis.simulate import kernel as K
 from papa_analysis.simulate.actors import ActorParams, HumanPopulation, papa_actor
 from papa_analysis.simulate.protocol import Protocol, pass_points, trial_schedule
@@ -164,14 +166,9 @@ def simulate_session(
     _check_condition(condition)
     root = seed_sequence(random_state)
     tables, actors = _simulate(session_id, condition, root, config)
-    return _dataset(
-        [tables],
-        actors,
-        config,
-        root,
-        {"sessions": [[session_id, condition]]},
-        "simulated-session",
-    )
+    design = {"sessions": [[session_id, condition]]}
+    meta = _meta(actors, config, root, design, "simulated-session")
+    return Dataset(meta=meta, **concat_tables([tables]))
 
 
 def simulate_study(
@@ -226,33 +223,170 @@ def simulate_study(
     >>> ds.sessions["condition"].tolist()
     ['HHI', 'HAI-deception']
     """
-    config = StudyConfig() if config is None else config
-    counts = {"HHI": n_hhi, "HAI-deception": n_deception, "HAI-informed": n_informed}
-    for cond, n in counts.items():
-        if not (is_integer(n) and n >= 0):
-            raise InputError(
-                f"simulate_study: the number of {cond} sessions must be an integer >= 0, got {n!r}"
-            )
-    if sum(counts.values()) == 0:
-        raise InputError("simulate_study: at least one session is needed (all counts are 0)")
-    specs = [(f"{PREFIXES[cond]}{k + 1:02d}", cond) for cond, n in counts.items() for k in range(n)]
-    root = seed_sequence(random_state)
-    seeds = spawn_seeds(root, len(specs))
-    work = [(sid, cond, s, config) for (sid, cond), s in zip(specs, seeds, strict=True)]
-    if executor is None:
-        _load_kernel(config)
+    plan = _StudyPlan.of("simulate_study", n_hhi, n_deception, n_informed, random_state, config)
     results = parallel_map(
-        _simulate_task,
-        work,
-        jobs=jobs,
-        executor=executor,
+        _simulate_task, plan.work(executor), jobs=jobs, executor=executor,
         progress="simulating sessions" if progress else None,
+    )  # fmt: skip
+    tables = concat_tables([t for t, _ in results])
+    return Dataset(meta=plan.meta([a for _, a in results], name), **tables)
+
+
+@dataclass(frozen=True)
+class SavedStudy:
+    """What :func:`save_simulated_study` wrote.
+
+    Attributes
+    ----------
+    path : Path
+        The dataset folder.
+    meta : DatasetMeta
+        Its metadata (``provenance`` records the seed, design, configuration and actors).
+    tables : dict of str to DataFrame
+        Every table but frames (participants, sessions, blocks, trials), as written.
+    frame_rows : int
+        Rows written to the frames files.
+    """
+
+    path: Path
+    meta: DatasetMeta
+    tables: dict[str, pd.DataFrame]
+    frame_rows: int
+
+
+def save_simulated_study(
+    path: str | Path,
+    *,
+    n_hhi: int = 10,
+    n_deception: int = 10,
+    n_informed: int = 10,
+    random_state: RandomState = None,
+    config: StudyConfig | None = None,
+    jobs: int | None = 1,
+    executor: Any = None,
+    progress: bool = False,
+    name: str = "simulated-study",
+    format: Literal["parquet", "csv"] = "parquet",
+    overwrite: bool = False,
+) -> SavedStudy:
+    """Simulate a study straight into a dataset folder, one session at a time.
+
+    The folder is the one ``save_dataset(simulate_study(...), path, validate=False)`` writes
+    for the same arguments, file for file and byte for byte, but each session's frames are
+    written as soon as the session is simulated and then dropped: memory holds the small
+    tables and the few sessions in flight (one per worker, two being written), not the
+    study, so it stays flat in the number of sessions. The write is atomic as
+    :func:`papa_analysis.io.save_dataset`'s: the folder is built beside ``path`` and
+    swapped in only when complete, so an interrupted simulation leaves the previous
+    dataset (or nothing) at ``path``.
+
+    Parameters
+    ----------
+    path : str or Path
+        Dataset folder to create (checked first, so a refusal costs nothing).
+    n_hhi, n_deception, n_informed, random_state, config, jobs, executor, progress, name
+        As :func:`simulate_study`; the same ``random_state`` gives the same files whatever
+        ``jobs`` or ``executor``.
+    format : {"parquet", "csv"}
+        Table file format.
+    overwrite : bool
+        Replace an existing dataset at ``path`` (never any other folder).
+
+    Returns
+    -------
+    SavedStudy
+        The folder, its metadata, the small tables and the number of frame rows.
+
+    Raises
+    ------
+    InputError
+        As :func:`simulate_study`, and when ``path`` may not be written.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from papa_analysis.simulate.protocol import Protocol
+    >>> cfg = StudyConfig(protocol=Protocol(n_blocks=1, n_trials=5))
+    >>> saved = save_simulated_study(tempfile.mkdtemp() + "/study", n_hhi=1, n_deception=0,
+    ...                              n_informed=1, random_state=3, config=cfg)
+    >>> sorted(p.name for p in (saved.path / "frames").iterdir())
+    ['session_id=hhi01.parquet', 'session_id=inf01.parquet']
+    """
+    plan = _StudyPlan.of(
+        "save_simulated_study", n_hhi, n_deception, n_informed, random_state, config
     )
-    actors: dict[str, Any] = {}
-    for _, a in results:
-        actors.update(a)
-    design = {"sessions": [list(s) for s in specs], "counts": counts}
-    return _dataset([t for t, _ in results], actors, config, root, design, name)
+    # Each frames file stores its session_id column as a categorical over every session of
+    # the study, as the frames of a whole study in memory are saved.
+    ids = sorted(sid for sid, _ in plan.specs)
+    small: list[dict[str, pd.DataFrame]] = [{} for _ in plan.specs]
+    actors: list[dict[str, Any]] = [{} for _ in plan.specs]
+    rows = 0
+    with DatasetWriter(path, format=format, overwrite=overwrite) as writer:
+        for i, (tables, people) in parallel_iter(
+            _simulate_task, plan.work(executor), jobs=jobs, executor=executor,
+            progress="simulating sessions" if progress else None,
+        ):  # fmt: skip
+            frames = tables.pop("frames")
+            sid = plan.specs[i][0]
+            frames["session_id"] = frames["session_id"].cat.set_categories(ids)
+            writer.add_frames(sid, frames)
+            rows += len(frames)
+            small[i], actors[i] = tables, people
+        meta = plan.meta(actors, name)
+        tables = concat_tables(small)
+        return SavedStudy(writer.commit(meta, tables), meta, tables, rows)
+
+
+@dataclass(frozen=True)
+class _StudyPlan:
+    """A study's sessions, their seeds and what its provenance records."""
+
+    config: StudyConfig
+    counts: dict[str, int]
+    specs: list[tuple[str, str]]
+    root: np.random.SeedSequence
+
+    @classmethod
+    def of(
+        cls,
+        caller: str,
+        n_hhi: int,
+        n_deception: int,
+        n_informed: int,
+        random_state: RandomState,
+        config: StudyConfig | None,
+    ) -> _StudyPlan:
+        config = StudyConfig() if config is None else config
+        require_instance(config, f"{caller}: config", StudyConfig, "a StudyConfig")
+        counts = {"HHI": n_hhi, "HAI-deception": n_deception, "HAI-informed": n_informed}
+        for cond, n in counts.items():
+            if not (is_integer(n) and n >= 0):
+                raise InputError(
+                    f"{caller}: the number of {cond} sessions must be an integer >= 0, got {n!r}"
+                )
+        if sum(counts.values()) == 0:
+            raise InputError(f"{caller}: at least one session is needed (all counts are 0)")
+        specs = [
+            (f"{PREFIXES[cond]}{k + 1:02d}", cond) for cond, n in counts.items() for k in range(n)
+        ]
+        return cls(config, counts, specs, seed_sequence(random_state))
+
+    def work(self, executor: Any) -> list[tuple[str, str, np.random.SeedSequence, StudyConfig]]:
+        """One task per session: session ``k`` gets child ``k`` of the root seed."""
+        if executor is None:
+            _load_kernel(self.config)
+        seeds = spawn_seeds(self.root, len(self.specs))
+        return [
+            (sid, cond, s, self.config) for (sid, cond), s in zip(self.specs, seeds, strict=True)
+        ]
+
+    def meta(self, actors: list[dict[str, Any]], name: str) -> DatasetMeta:
+        """The dataset's metadata, from every session's actors in session order."""
+        design = {"sessions": [list(s) for s in self.specs], "counts": self.counts}
+        merged: dict[str, Any] = {}
+        for people in actors:
+            merged.update(people)
+        return _meta(merged, self.config, self.root, design, name)
 
 
 def _simulate_task(
@@ -428,15 +562,13 @@ def _participants(people: dict[str, ActorParams]) -> pd.DataFrame:
     )
 
 
-def _dataset(
-    parts: list[dict[str, pd.DataFrame]],
+def _meta(
     actors: dict[str, Any],
     config: StudyConfig,
     root: np.random.SeedSequence,
     design: dict[str, Any],
     name: str,
-) -> Dataset:
-    tables = concat_tables(parts)
+) -> DatasetMeta:
     # a spawned SeedSequence is its entropy plus its spawn key: record both to redo it
     seed = {"seed_spawn_key": list(root.spawn_key)} if root.spawn_key else {}
     provenance = {
@@ -448,7 +580,7 @@ def _dataset(
         "config": config.to_dict(),
         "actors": _jsonable(actors),
     }
-    meta = DatasetMeta(
+    return DatasetMeta(
         name=name,
         geometry=config.geometry,
         nominal_rate_hz=config.protocol.log_rate_hz,
@@ -456,7 +588,6 @@ def _dataset(
         simulated=True,
         provenance=provenance,
     )
-    return Dataset(meta=meta, **tables)
 
 
 def _jsonable(value: Any) -> Any:

@@ -10,7 +10,7 @@ import pytest
 from papa_analysis.cli import main
 from papa_analysis.io import save_dataset
 from papa_analysis.report.study import STAGES, ensure_default_study, report_dataset
-from papa_analysis.simulate import Protocol, StudyConfig, simulate_study
+from papa_analysis.simulate import Protocol, StudyConfig, save_simulated_study
 
 
 @pytest.fixture(scope="module")
@@ -119,18 +119,20 @@ def test_cli_pdf_without_a_browser_says_how_to_get_one(tmp_path, monkeypatch, ca
 def test_default_study_cache_is_reused(tmp_path, monkeypatch):
     calls = []
 
-    def fake(**kwargs):
+    def fake(path, **kwargs):
         calls.append(kwargs)
-        return simulate_study(
+        return save_simulated_study(
+            path,
             n_hhi=1,
             n_deception=0,
             n_informed=0,
             random_state=kwargs["random_state"],
             config=StudyConfig(protocol=Protocol(n_blocks=1, n_trials=5)),
             name="default-study",
+            overwrite=kwargs["overwrite"],
         )
 
-    monkeypatch.setattr("papa_analysis.simulate.simulate_study", fake)
+    monkeypatch.setattr("papa_analysis.simulate.save_simulated_study", fake)
     assert ensure_default_study(tmp_path / "d", random_state=3) is True
     assert ensure_default_study(tmp_path / "d", random_state=3) is False
     assert ensure_default_study(tmp_path / "d", random_state=4) is True
