@@ -81,12 +81,15 @@ def load_dataset(
     columns: ColumnSelection = None,
     fast: bool = False,
     silence: Collection[str] = (),
+    frames: bool = True,
 ) -> Dataset:
     """Load a dataset folder, validating it on the way.
 
     Memory: the loaded tables, plus one frames file's raw rows while it is converted (CSV
-    is read as text, a few times the typed size). Select ``sessions`` and ``columns``, or
-    use :func:`iter_sessions`, to hold less.
+    is read as text, a few times the typed size). The frames dominate (about 50 bytes a
+    row: 13 MB for a session of the default study, 400 MB for its 30 sessions); select
+    ``sessions`` and ``columns``, use :func:`iter_sessions`, or pass ``frames=False`` to
+    hold less.
 
     Parameters
     ----------
@@ -102,6 +105,10 @@ def load_dataset(
         Skip the SHA-256 check of each file.
     silence : collection of str
         Plausibility warnings not to emit, by check name.
+    frames : bool, default True
+        ``False``: check every frames file as usual (one at a time) but keep none; the
+        returned frames table has its columns and no rows. For a caller that then reads one
+        session at a time (``sessions=[...]``), as the report does.
 
     Returns
     -------
@@ -130,7 +137,7 @@ def load_dataset(
     wanted = None if sessions is None else _session_list(sessions)
     _check_columns_arg(columns)
     scan = scan_dataset(
-        path, sessions=wanted, columns=columns, fast=fast, silence=silence, keep_frames=True
+        path, sessions=wanted, columns=columns, fast=fast, silence=silence, keep_frames=frames
     )
     _raise_or_warn(str(path), scan.problems)
     tables = scan.tables
@@ -139,7 +146,7 @@ def load_dataset(
         sessions=tables["sessions"],
         blocks=tables["blocks"],
         trials=tables["trials"],
-        frames=tables["frames"],
+        frames=tables["frames"] if frames else _empty_frames(),
         questionnaire=tables.get("questionnaire"),
         meta=scan.meta,
     )
@@ -375,6 +382,10 @@ def median_rate_hz(frames: pd.DataFrame) -> float:
     dt = sample_intervals(frames)
     positive = dt[dt > 0]
     return float(1 / np.median(positive)) if positive.size else float("nan")
+
+
+def _empty_frames() -> pd.DataFrame:
+    return pd.DataFrame({c: pd.Series(dtype=object) for c in table_schema("frames").field_names})
 
 
 def _no_frames() -> pd.DataFrame:

@@ -9,7 +9,8 @@ so a notebook gets the numbers behind every mark.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
+from dataclasses import replace
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -19,7 +20,7 @@ from matplotlib.patches import Rectangle
 
 from papa_analysis.errors import InputError
 from papa_analysis.geometry import SIDES, TaskGeometry
-from papa_analysis.heatmaps import plot_heatmap, trajectory_histogram
+from papa_analysis.heatmaps import Histogram2D, plot_heatmap
 from papa_analysis.heatmaps.plot import draw_layout
 from papa_analysis.report.render import PAGE_WIDTH_IN
 
@@ -194,27 +195,25 @@ def group_values_axes(
 
 
 def condition_heatmaps(
-    frames: pd.DataFrame,
+    histograms: Mapping[str, tuple[Histogram2D, int]],
     sessions: pd.DataFrame,
     geometry: TaskGeometry,
     order: Sequence[str],
-    *,
-    bins: str = "figure8",
 ) -> tuple[Figure, pd.DataFrame]:
     """One heat map of every hand position per condition, all sessions pooled (Figure 8).
 
     Parameters
     ----------
-    frames : pandas.DataFrame
-        The dataset's frames (``session_id, point, x, y`` at least).
+    histograms : mapping of session id to (Histogram2D, int)
+        Per session, the :func:`~papa_analysis.heatmaps.trajectory_histogram` of its frames
+        (all on one grid) and its number of frame rows; a condition's map is the sum of its
+        sessions' histograms, so the frames are never needed all at once.
     sessions : pandas.DataFrame
         ``session_id, condition``.
     geometry : TaskGeometry
-        Grid extent and the layout drawn over the maps.
+        The layout drawn over the maps.
     order : sequence of str
         Conditions in drawing order; conditions without frames are left out.
-    bins : str
-        Grid name passed to :func:`~papa_analysis.heatmaps.trajectory_histogram`.
 
     Returns
     -------
@@ -230,16 +229,21 @@ def condition_heatmaps(
     --------
     >>> import matplotlib
     >>> matplotlib.use("Agg")
-    >>> frames = pd.DataFrame({"session_id": ["S1", "S1", "S2"], "point": "hand_A",
-    ...                        "x": [0.5, 0.6, 1.0], "y": [0.2, 0.3, 0.4]})
+    >>> from papa_analysis.heatmaps import trajectory_histogram
+    >>> frames = pd.DataFrame({"point": "hand_A", "x": [0.5, 0.6], "y": [0.2, 0.3]})
+    >>> hist = trajectory_histogram(frames, geometry=TaskGeometry())
     >>> sessions = pd.DataFrame({"session_id": ["S1", "S2"], "condition": ["HHI", "HHI"]})
-    >>> condition_heatmaps(frames, sessions, TaskGeometry(), ["HHI", "HAI-informed"])[1]
+    >>> condition_heatmaps({"S1": (hist, 2), "S2": (hist, 2)}, sessions, TaskGeometry(),
+    ...                    ["HHI", "HAI-informed"])[1]
       condition  n_sessions  n_samples
-    0       HHI           2          3
+    0       HHI           2          4
     """
     ids = sessions.set_index("session_id")["condition"].astype(str)
-    condition = frames["session_id"].astype(str).map(ids)
-    present = [c for c in order if (condition == c).any()]
+    pooled: dict[str, list[tuple[Histogram2D, int]]] = {}
+    for sid, (hist, rows) in histograms.items():
+        if rows:
+            pooled.setdefault(str(ids.get(sid)), []).append((hist, rows))
+    present = [c for c in order if c in pooled]
     if not present:
         raise InputError(f"condition_heatmaps: no frames in any of the conditions {list(order)}")
     ncols = 1 if len(present) == 1 else 2
@@ -251,11 +255,17 @@ def condition_heatmaps(
     )  # fmt: skip
     rows = []
     for ax, name in zip(axes.flat, present, strict=False):
-        mine = frames[condition == name]
-        hist = trajectory_histogram(mine, bins=bins, geometry=geometry)
-        n_sessions = mine["session_id"].nunique()
+        parts = [h for h, _ in pooled[name]]
+        hist = replace(
+            parts[0],
+            counts=sum(h.counts for h in parts),
+            n_nan=sum(h.n_nan for h in parts),
+            n_outside=sum(h.n_outside for h in parts),
+        )
+        n_sessions = len(parts)
         plot_heatmap(hist, ax=ax, geometry=geometry, title=f"{name} ({n_sessions} sessions)")
-        rows.append({"condition": name, "n_sessions": n_sessions, "n_samples": len(mine)})
+        n_samples = sum(n for _, n in pooled[name])
+        rows.append({"condition": name, "n_sessions": n_sessions, "n_samples": n_samples})
     for ax in axes.flat[len(present) :]:
         ax.axis("off")
     return fig, pd.DataFrame(rows)

@@ -5,6 +5,14 @@ dataset raises a :class:`~papa_analysis.errors.PapaError` subclass (no passes, n
 sessions, ...): the report then shows the section with the reason instead of its content.
 Warnings raised inside a stage are recorded and listed together at the end, so nothing an
 analysis excluded or doubted is lost. Any other exception is a bug and propagates.
+
+Frames are never needed all at once. A stage names the :class:`SessionWork` it needs, work
+done on one session's data at a time (its frames read from the dataset folder, or sliced
+from the dataset in memory); the runner does each of them once per session, before the
+stages, in worker processes when ``jobs`` > 1, and the stages combine the small per-session
+results (:meth:`Context.session_results`). A stage may also be split into ``parts``, each
+its own task, whose blocks are joined in order. Results never depend on the number of
+workers.
 """
 
 from __future__ import annotations
@@ -15,7 +23,7 @@ import multiprocessing
 import platform
 import time
 import warnings
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -56,15 +64,68 @@ class Context:
             self.shared[key] = compute()
         return self.shared[key]
 
+    def session_results(self, work: SessionWork) -> list[tuple[str, Any]]:
+        """``(session_id, result)`` of ``work`` for each session it ran on, in the order of
+        the sessions table.
+
+        Raises
+        ------
+        PapaError
+            The first error the work raised on a session (e.g. no disc to derive events
+            from), so the stage reports it as it would have on the whole dataset.
+        InputError
+            If no stage of this report declared ``work``.
+        """
+        results = self.shared.get(_SESSION_KEY, {})
+        if work.key not in results:
+            raise InputError(f"session work {work.key!r} was not declared by any stage")
+        for _, result in results[work.key]:
+            if isinstance(result, PapaError):
+                raise result
+        return list(results[work.key])
+
+
+@dataclass(frozen=True)
+class SessionWork:
+    """Work on one session's data: ``compute(session_dataset, ctx) -> result``.
+
+    The session dataset holds every participant and one session's rows of the other
+    tables, frames included. ``conditions`` limits the work to sessions of those
+    conditions (None: every session). The result should be small: it travels back from a
+    worker process.
+    """
+
+    key: str
+    compute: Callable[[Dataset, Context], Any]
+    conditions: tuple[str, ...] | None = None
+
 
 @dataclass(frozen=True)
 class Stage:
-    """One section of the report and the function that builds it."""
+    """One section of the report and the function that builds it.
+
+    ``sessions`` is the per-session work the stage reads; with ``parts``, ``build`` is
+    called as ``build(dataset, ctx, section, part)`` once per part, each in its own task,
+    and the parts' blocks, comparisons and warnings are joined in order.
+    """
 
     key: str
     title: str
     paper_ref: str
-    build: Callable[[Dataset, Context, Section], None]
+    build: Callable[..., None]
+    sessions: tuple[SessionWork, ...] = ()
+    parts: tuple[Any, ...] = ()
+
+
+_SESSION_KEY = "__sessions__"
+
+
+def _frame_facts(one: Dataset, ctx: Context) -> tuple[int, set[str]]:
+    return len(one.frames), set(one.frames["point"].astype(str).unique())
+
+
+#: Every session's frame rows and tracked points, for the report's first screen.
+FRAME_FACTS = SessionWork("frame-facts", _frame_facts)
 
 
 @dataclass(frozen=True)
@@ -101,7 +162,9 @@ def build_report(
         Seed, jobs and options shared by the stages. With ``jobs`` > 1 (None: all
         cores) the stages run side by side in that many processes; the report is the same.
     dataset_path : str or Path, optional
-        Folder the dataset was loaded from, hashed into the provenance.
+        Folder the dataset was loaded from, hashed into the provenance. When ``dataset``
+        holds no frames (``load_dataset(..., frames=False)``), the per-session work reads
+        each session's frames from there, one session at a time.
     progress : bool, default False
         Show a progress bar per stage.
 
@@ -126,11 +189,13 @@ def build_report(
     ctx = context or Context()
     # Figures drawn by every stage, and their rendering, share the report's text sizes.
     with plt.rc_context(FIGURE_STYLE):
-        sections, caught, timings = _stage_results(dataset, stages, ctx, progress)
+        path = None if dataset_path is None else as_path(dataset_path, "dataset folder")
+        sections, caught, timings = _stage_results(dataset, stages, ctx, progress, path)
         warnings_df = pd.DataFrame(
             _skipped(sections) + caught, columns=["stage", "category", "message"]
         ).drop_duplicates(ignore_index=True)
-        sections.insert(0, _summary_section(sections, dataset, warnings_df))
+        facts = [f for _, f in ctx.session_results(FRAME_FACTS)]
+        sections.insert(0, _summary_section(sections, dataset, warnings_df, facts))
         sections.append(_warnings_section(warnings_df))
         title = f"papa-analysis report: {dataset.meta.name}"
         write_outputs(out, title, _banner(dataset, ctx), sections)
@@ -151,85 +216,219 @@ def build_report(
 
 
 def _stage_results(
-    dataset: Dataset, stages: Sequence[Stage], ctx: Context, progress: bool
+    dataset: Dataset, stages: Sequence[Stage], ctx: Context, progress: bool, path: Path | None
 ) -> tuple[list[Section], list[dict[str, str]], list[dict[str, Any]]]:
+    n_jobs = default_jobs() if ctx.jobs is None else ctx.jobs
+    fork = "fork" in multiprocessing.get_all_start_methods()
+    # Stage workers run their inner loops with one job: those results do not depend on the
+    # number of workers, so neither does the report. A Dask executor, one job or a platform
+    # without fork runs everything here, one task after the other.
+    workers = n_jobs if n_jobs > 1 and ctx.executor is None and fork else 1
+    inner = ctx if workers == 1 else replace(ctx, jobs=1, shared={})
+    session_warnings = _session_phase(dataset, stages, inner, path, workers)
+    ctx.shared[_SESSION_KEY] = inner.shared[_SESSION_KEY]
+    tasks = [(i, part) for i, stage in enumerate(stages) for part in (stage.parts or (_WHOLE,))]
+    bar = tqdm(total=len(tasks), desc="report", disable=not progress, leave=False)
+    done: dict[int, list[tuple[Section, list[dict[str, str]], float]]] = {}
+    for (i, _), result in zip(
+        tasks, _fork_map(_stage_task, len(tasks), (dataset, stages, inner, tasks), workers),
+        strict=True,
+    ):  # fmt: skip
+        bar.set_postfix_str(stages[i].key)
+        bar.update()
+        done.setdefault(i, []).append(result)
+    bar.close()
     sections: list[Section] = []
     caught: list[dict[str, str]] = []
     timings: list[dict[str, Any]] = []
-    bar = tqdm(total=len(stages), desc="report", disable=not progress, leave=False)
-    for stage, (section, recorded, seconds) in zip(
-        stages, _run_stages(dataset, stages, ctx), strict=True
-    ):
-        bar.set_postfix_str(stage.key)
-        bar.update()
-        timings.append({"stage": stage.key, "seconds": seconds})
-        caught += recorded
+    for i, stage in enumerate(stages):
+        section = _joined(stage, [r[0] for r in done[i]])
+        caught += session_warnings.get(stage.key, []) + [w for r in done[i] for w in r[1]]
+        timings.append({"stage": stage.key, "seconds": sum(r[2] for r in done[i])})
         sections.append(section)
-    bar.close()
     return sections, caught, timings
 
 
+#: The part of a stage built whole (a stage without ``parts``).
+_WHOLE = object()
+
+
+def _joined(stage: Stage, parts: list[Section]) -> Section:
+    """One section from its parts' blocks and comparisons, in part order.
+
+    A reason a part could not be computed that an earlier part already gave (both parts
+    need HHI sessions, say) is shown once.
+    """
+    if len(parts) == 1:
+        return parts[0]
+    section = Section(stage.key, stage.title, stage.paper_ref)
+    for part in parts:
+        for block in part.blocks:
+            if not (isinstance(block, Missing) and block in section.blocks):
+                section.add(block)
+        section.comparisons += part.comparisons
+    return section
+
+
 def _run_stage(
-    stage: Stage, dataset: Dataset, ctx: Context
+    stage: Stage, dataset: Dataset, ctx: Context, part: Any = _WHOLE
 ) -> tuple[Section, list[dict[str, str]], float]:
-    """Build one section; its warnings, and its time in seconds."""
+    """Build one section (or one part of it); its warnings, and its time in seconds."""
     section = Section(stage.key, stage.title, stage.paper_ref)
     start = time.perf_counter()
     with warnings.catch_warnings(record=True) as recorded:
         warnings.simplefilter("always")
         try:
-            stage.build(dataset, ctx, section)
+            if part is _WHOLE:
+                stage.build(dataset, ctx, section)
+            else:
+                stage.build(dataset, ctx, section, part)
         except PapaError as exc:
             section.add(Missing(stage.title, str(exc)))
-    caught = [
-        {"stage": stage.key, "category": w.category.__name__, "message": str(w.message)}
-        for w in recorded
+    return section, _recorded(stage.key, recorded), time.perf_counter() - start
+
+
+def _recorded(key: str, recorded: list[warnings.WarningMessage]) -> list[dict[str, str]]:
+    return [
+        {"stage": key, "category": w.category.__name__, "message": str(w.message)} for w in recorded
     ]
-    return section, caught, time.perf_counter() - start
 
 
-#: What forked stage workers read (inherited, so the dataset is never pickled).
-_FORKED: tuple[Dataset, Sequence[Stage], Context] | None = None
+def _stage_task(index: int) -> tuple[Section, list[dict[str, str]], float]:
+    dataset, stages, ctx, tasks = _payload()
+    i, part = tasks[index]
+    return _run_stage(stages[i], dataset, ctx, part)
 
 
-def _run_forked(index: int) -> tuple[Section, list[dict[str, str]], float]:
-    from threadpoolctl import threadpool_limits
+def _session_phase(
+    dataset: Dataset, stages: Sequence[Stage], ctx: Context, path: Path | None, workers: int
+) -> dict[str, list[dict[str, str]]]:
+    """Run every stage's :class:`SessionWork` once per session; results into ``ctx.shared``.
 
-    assert _FORKED is not None  # set by _run_stages before the pool forks
-    dataset, stages, ctx = _FORKED
-    # one core per stage: BLAS threads of side-by-side stages would contend for the same cores
-    with threadpool_limits(1):
-        return _run_stage(stages[index], dataset, ctx)
-
-
-def _run_stages(
-    dataset: Dataset, stages: Sequence[Stage], ctx: Context
-) -> Iterator[tuple[Section, list[dict[str, str]], float]]:
-    """Every stage's result, in stage order.
-
-    The stages are independent, so with more than one job they run side by side in forked
-    worker processes, each stage on one core (its inner loops with ``jobs=1``: their results
-    do not depend on the number of workers, so the report is the same). Stages sharing
-    ``ctx.cached`` values recompute them in each worker that needs them. A Dask executor, one
-    job, or a platform without ``fork`` runs them here one after the other.
+    Returns the warnings raised, under the first stage that declared the work.
     """
-    n_jobs = default_jobs() if ctx.jobs is None else ctx.jobs
-    fork = "fork" in multiprocessing.get_all_start_methods()
-    if n_jobs <= 1 or len(stages) <= 1 or ctx.executor is not None or not fork:
-        for stage in stages:
-            yield _run_stage(stage, dataset, ctx)
-        return
+    works: dict[str, tuple[SessionWork, str]] = {FRAME_FACTS.key: (FRAME_FACTS, "summary")}
+    for stage in stages:
+        for work in stage.sessions:
+            works.setdefault(work.key, (work, stage.key))
+    conditions = dict(
+        zip(
+            dataset.sessions["session_id"].astype(str),
+            dataset.sessions["condition"].astype(str),
+            strict=True,
+        )
+    )
+    todo = [
+        (sid, [w for w, _ in works.values() if w.conditions is None or c in w.conditions])
+        for sid, c in conditions.items()
+    ]
+    todo = [(sid, w) for sid, w in todo if w]
+    from_disk = path is not None and dataset.frames.empty
+    payload = (dataset, path if from_disk else None, todo, ctx)
+    results: dict[str, list[tuple[str, Any]]] = {key: [] for key in works}
+    caught: dict[str, list[dict[str, str]]] = {}
+    for (sid, _), (values, recorded) in zip(
+        todo, _fork_map(_session_task, len(todo), payload, workers), strict=True
+    ):
+        for key, value in values.items():
+            results[key].append((sid, value))
+            stage_key = works[key][1]
+            caught.setdefault(stage_key, []).extend(
+                {"stage": stage_key, "category": c, "message": m} for c, m in recorded[key]
+            )
+    ctx.shared[_SESSION_KEY] = results
+    return caught
+
+
+def _session_task(index: int) -> tuple[dict[str, Any], dict[str, list[tuple[str, str]]]]:
+    """One session's data, then each work on it: results (or the PapaError) and warnings."""
+    dataset, path, todo, ctx = _payload()
+    sid, works = todo[index]
+    one = session_dataset(dataset, sid, path)
+    values: dict[str, Any] = {}
+    caught: dict[str, list[tuple[str, str]]] = {}
+    for work in works:
+        with warnings.catch_warnings(record=True) as recorded:
+            warnings.simplefilter("always")
+            try:
+                values[work.key] = work.compute(one, ctx)
+            except PapaError as exc:
+                values[work.key] = exc
+        caught[work.key] = [(w.category.__name__, str(w.message)) for w in recorded]
+    return values, caught
+
+
+def session_dataset(dataset: Dataset, session_id: str, path: Path | None = None) -> Dataset:
+    """Every participant and one session's rows of the other tables.
+
+    Read from the dataset folder ``path`` when given (its files were checked when the
+    report loaded the dataset, so hashes are not computed again), else cut from
+    ``dataset``.
+
+    Examples
+    --------
+    >>> from papa_analysis.io import load_dataset
+    >>> one = session_dataset(load_dataset("tests/data/example-dataset"), "S01")
+    >>> one.sessions["session_id"].tolist(), one.frames["session_id"].astype(str).unique().tolist()
+    (['S01'], ['S01'])
+    """
+    if path is not None:
+        from papa_analysis.io import load_dataset
+        from papa_analysis.io.problems import DatasetWarning
+
+        with warnings.catch_warnings():
+            # the report's load already listed every warning of this dataset
+            warnings.simplefilter("ignore", DatasetWarning)
+            return load_dataset(path, sessions=[session_id], fast=True)
+
+    def rows(table: pd.DataFrame) -> pd.DataFrame:
+        return table[(table["session_id"].astype(str) == session_id).to_numpy()].reset_index(
+            drop=True
+        )
+
+    return dataset.with_tables(
+        sessions=rows(dataset.sessions),
+        blocks=rows(dataset.blocks),
+        trials=rows(dataset.trials),
+        frames=rows(dataset.frames),
+    )
+
+
+#: What forked workers read (inherited, so the dataset is never pickled).
+_FORKED: tuple[Any, ...] | None = None
+
+
+def _payload() -> tuple[Any, ...]:
+    if _FORKED is None:
+        raise PapaError("report worker started without its data (a bug)")
+    return _FORKED
+
+
+def _fork_map(func: Callable[[int], Any], n: int, payload: tuple[Any, ...], workers: int) -> Any:
+    """``func(i)`` for ``i`` in ``range(n)``, in order; forked workers inherit ``payload``."""
     global _FORKED
-    _FORKED = (dataset, stages, replace(ctx, jobs=1, shared={}))
+    _FORKED = payload
     try:
+        if workers <= 1 or n <= 1:
+            for i in range(n):
+                yield func(i)
+            return
         with ProcessPoolExecutor(
-            max_workers=min(n_jobs, len(stages)), mp_context=multiprocessing.get_context("fork")
+            max_workers=min(workers, n), mp_context=multiprocessing.get_context("fork")
         ) as pool:
-            futures = [pool.submit(_run_forked, i) for i in range(len(stages))]
+            futures = [pool.submit(_one_thread, func, i) for i in range(n)]
             for future in futures:
                 yield future.result()
     finally:
         _FORKED = None
+
+
+def _one_thread(func: Callable[[int], Any], i: int) -> Any:
+    from threadpoolctl import threadpool_limits
+
+    # one core per task: BLAS threads of side-by-side tasks would contend for the cores
+    with threadpool_limits(1):
+        return func(i)
 
 
 def dataset_hash(path: str | Path) -> str:
@@ -262,11 +461,14 @@ def _banner(dataset: Dataset, ctx: Context) -> str:
 
 
 def _summary_section(
-    sections: Sequence[Section], dataset: Dataset, warnings_df: pd.DataFrame
+    sections: Sequence[Section],
+    dataset: Dataset,
+    warnings_df: pd.DataFrame,
+    facts: list[tuple[int, set[str]]],
 ) -> Section:
     """The first screen: what the dataset is, what was and was not computed, the verdicts."""
     section = Section("summary", "At a glance: this dataset and the paper", "")
-    section.add(Text(_dataset_facts(dataset)))
+    section.add(Text(_dataset_facts(dataset, facts)))
     done = [s.title for s in sections if not any(isinstance(b, Missing) for b in s.blocks)]
     partial = [s for s in sections if any(isinstance(b, Missing) for b in s.blocks)]
     if done:
@@ -299,17 +501,18 @@ _TABLE_CAPTION = (
 )
 
 
-def _dataset_facts(dataset: Dataset) -> str:
+def _dataset_facts(dataset: Dataset, facts: list[tuple[int, set[str]]]) -> str:
     kind = "simulated" if dataset.meta.simulated else "recorded"
     conditions = dataset.sessions["condition"].value_counts()
     per_condition = ", ".join(f"{n} {c}" for c, n in conditions.sort_index().items())
-    points = ", ".join(sorted(dataset.frames["point"].astype(str).unique()))
+    points = ", ".join(sorted(set().union(*(p for _, p in facts))))
+    n_frames = sum(n for n, _ in facts)
     kinds = dataset.participants["kind"].value_counts()
     actors = ", ".join(f"{n} {k}{'s' if n != 1 else ''}" for k, n in kinds.sort_index().items())
     return (
         f"*{dataset.meta.name}*, {kind}: {len(dataset.sessions)} sessions ({per_condition}), "
         f"{len(dataset.participants)} actors ({actors}), {len(dataset.blocks)} blocks, "
-        f"{len(dataset.trials):,} trials and {len(dataset.frames):,} frame rows "
+        f"{len(dataset.trials):,} trials and {n_frames:,} frame rows "
         f"(tracked points: {points})."
     )
 

@@ -61,7 +61,9 @@ def report_dataset(
     -------
     ReportResult
     """
-    dataset = load_dataset(data)
+    # Every file is checked, one frames file at a time, and no frames are kept: the stages'
+    # per-session work reads each session's frames from the folder when it needs them.
+    dataset = load_dataset(data, frames=False)
     target = Path(out) if out is not None else Path("reports") / dataset.meta.name
     ctx = Context(
         random_state=report_seed(random_state),

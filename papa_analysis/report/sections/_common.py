@@ -1,6 +1,8 @@
-"""What several sections share: the dataset's derived events and plain formatting."""
+"""What several sections share: joining per-session results, and plain formatting."""
 
 from __future__ import annotations
+
+from typing import Any
 
 import matplotlib.pyplot as plt
 import pandas as pd
@@ -8,18 +10,20 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from papa_analysis.errors import NotIdentifiableError
-from papa_analysis.events import subtask_segments
-from papa_analysis.events.segments import SubtaskSegments
 from papa_analysis.io.dataset import Dataset
 from papa_analysis.report.render import PAGE_WIDTH_IN
-from papa_analysis.report.runner import Context
 
 ALPHA = 0.05
 
 
-def segments(dataset: Dataset, ctx: Context) -> SubtaskSegments:
-    """Subtask segments of every actor, computed once per report."""
-    return ctx.cached("segments", lambda: subtask_segments(dataset))
+def by_session(results: list[tuple[str, Any]]) -> list[Any]:
+    """Per-session results in session-id order, the order whole-dataset tables sort in."""
+    return [value for _, value in sorted(results, key=lambda item: item[0])]
+
+
+def join_tables(tables: list[pd.DataFrame]) -> pd.DataFrame:
+    """Per-session tables, one after the other, renumbered."""
+    return pd.concat(tables, ignore_index=True) if len(tables) > 1 else tables[0]
 
 
 def experimental(dataset: Dataset) -> Dataset:

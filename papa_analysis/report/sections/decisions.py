@@ -5,16 +5,19 @@ from __future__ import annotations
 
 import warnings
 
+import pandas as pd
+
 from papa_analysis.decisions import decision_tree_analysis, model_prediction, tree_figure
 from papa_analysis.decisions.analysis import paper_tree
+from papa_analysis.decisions.datasets import decision_table
 from papa_analysis.errors import NotIdentifiableError
 from papa_analysis.fit import fit_pass, fit_pickup
 from papa_analysis.io.dataset import Dataset
 from papa_analysis.model import DecisionParams
 from papa_analysis.paper_results import finding
 from papa_analysis.report.document import Code, Comparison, Figure, Section, Table, Text
-from papa_analysis.report.runner import Context, Stage
-from papa_analysis.report.sections._common import sessions_of, verdict
+from papa_analysis.report.runner import Context, SessionWork, Stage
+from papa_analysis.report.sections._common import by_session, join_tables, sessions_of, verdict
 
 #: What the paper's final tree of each decision holds: for every group, the final tree must
 #: keep at least one attribute whose name contains one of the group's stems (body size:
@@ -35,57 +38,73 @@ def paper_pattern_kept(decision: str, attributes: set[str]) -> tuple[bool, str]:
     return kept, "same when the tree keeps " + " and ".join(name for name, _ in groups)
 
 
-def build_trees(dataset: Dataset, ctx: Context, section: Section) -> None:
-    """C4.5 (J48 -M 50, 10-fold CV) with the paper's attribute exclusion, per decision."""
+def _session_tables(one: Dataset, ctx: Context) -> dict[str, pd.DataFrame]:
+    """One HHI session's pick-up and pass decision tables."""
+    return {d: decision_table(one, d, conditions=("HHI",)) for d in ("pickup", "pass")}
+
+
+#: The HHI decision tables, built one session at a time (the hand positions at each
+#: disc's appearance come from the frames).
+DECISION_TABLES = SessionWork("decision-tables", _session_tables, conditions=("HHI",))
+
+
+def hhi_table(dataset: Dataset, ctx: Context, decision: str) -> pd.DataFrame:
+    """The HHI decision table of ``decision``, as ``decision_table`` builds it whole."""
     if not sessions_of(dataset, "HHI"):
         raise NotIdentifiableError("the dataset has no HHI sessions")
-    section.add(
-        Text(
-            "C4.5 as Weka's J48 builds it (confidence 0.25, minimum node size 50), "
-            "10-fold cross-validation; an attribute is excluded when the tree does not "
-            "use it or removing it changes the CV accuracy by less than 3 points."
-        )
-    )
-    for decision, title in (("pickup", "Pick-up decision"), ("pass", "Pass decision")):
-        result = decision_tree_analysis(
-            dataset, decision, random_state=ctx.random_state, jobs=ctx.jobs
-        )
-        paper = paper_tree(decision)
+    return join_tables([t[decision] for t in by_session(ctx.session_results(DECISION_TABLES))])
+
+
+def build_trees(dataset: Dataset, ctx: Context, section: Section, decision: str) -> None:
+    """C4.5 (J48 -M 50, 10-fold CV) with the paper's attribute exclusion, of one decision
+    (the stage's two parts, built side by side)."""
+    table = hhi_table(dataset, ctx, decision)
+    if decision == "pickup":
         section.add(
             Text(
-                f"*{title}*: {result.n} decisions, CV accuracy "
-                f"{100 * result.accuracy:.1f} % (paper {100 * paper['accuracy']:.0f} %)."
-            ),
-            Code(result.tree_text or "(a single leaf)"),
-        )
-        if result.tree is not None:
-            fig = tree_figure(result.tree).ax.figure
-            section.add(
-                Figure(
-                    f"tree_{decision}",
-                    fig,
-                    f"The final {decision} tree, {result.tree.n_leaves_} leaves: each row a "
-                    "node, its branch test then its own test, or at a leaf the class and "
-                    "(weight/errors) as Weka prints them.",
-                )
+                "C4.5 as Weka's J48 builds it (confidence 0.25, minimum node size 50), "
+                "10-fold cross-validation; an attribute is excluded when the tree does not "
+                "use it or removing it changes the CV accuracy by less than 3 points."
             )
+        )
+    title = {"pickup": "Pick-up decision", "pass": "Pass decision"}[decision]
+    result = decision_tree_analysis(table, decision, random_state=ctx.random_state, jobs=ctx.jobs)
+    paper = paper_tree(decision)
+    section.add(
+        Text(
+            f"*{title}*: {result.n} decisions, CV accuracy "
+            f"{100 * result.accuracy:.1f} % (paper {100 * paper['accuracy']:.0f} %)."
+        ),
+        Code(result.tree_text or "(a single leaf)"),
+    )
+    if result.tree is not None:
+        fig = tree_figure(result.tree).ax.figure
         section.add(
-            Table(f"tree_{decision}_summary", result.summary, "Ours beside the paper's."),
-            Table(f"tree_{decision}_attributes", result.attributes, "Final attributes."),
-            Table(f"tree_{decision}_elimination", result.steps, "Each elimination step."),
-        )
-        used = set(result.attributes["attribute"])
-        kept, rule = paper_pattern_kept(decision, used)
-        section.comparisons.append(
-            Comparison(
-                f"{decision} tree: attributes kept and CV accuracy",
-                paper["where"],
-                f"{paper['attributes']}; {100 * paper['accuracy']:.0f} %",
-                f"{', '.join(sorted(used)) or '(none)'}; {100 * result.accuracy:.1f} %",
-                verdict(kept),
-                rule,
+            Figure(
+                f"tree_{decision}",
+                fig,
+                f"The final {decision} tree, {result.tree.n_leaves_} leaves: each row a "
+                "node, its branch test then its own test, or at a leaf the class and "
+                "(weight/errors) as Weka prints them.",
             )
         )
+    section.add(
+        Table(f"tree_{decision}_summary", result.summary, "Ours beside the paper's."),
+        Table(f"tree_{decision}_attributes", result.attributes, "Final attributes."),
+        Table(f"tree_{decision}_elimination", result.steps, "Each elimination step."),
+    )
+    used = set(result.attributes["attribute"])
+    kept, rule = paper_pattern_kept(decision, used)
+    section.comparisons.append(
+        Comparison(
+            f"{decision} tree: attributes kept and CV accuracy",
+            paper["where"],
+            f"{paper['attributes']}; {100 * paper['accuracy']:.0f} %",
+            f"{', '.join(sorted(used)) or '(none)'}; {100 * result.accuracy:.1f} %",
+            verdict(kept),
+            rule,
+        )
+    )
 
 
 def simulated_humans_height_exponent(dataset: Dataset) -> float | None:
@@ -100,9 +119,8 @@ def simulated_humans_height_exponent(dataset: Dataset) -> float | None:
 
 def build_model(dataset: Dataset, ctx: Context, section: Section) -> None:
     """Pick-ups predicted from equations (5)-(6) per HHI pair, and sigma/delta fitted."""
-    if not sessions_of(dataset, "HHI"):
-        raise NotIdentifiableError("the dataset has no HHI sessions")
-    pred = model_prediction(dataset, "pickup")
+    pickups = hhi_table(dataset, ctx, "pickup")
+    pred = model_prediction(pickups, "pickup")
     mean = float(pred.summary.set_index("statistic").loc["mean", "ours"])
     section.add(
         Text(
@@ -117,7 +135,7 @@ def build_model(dataset: Dataset, ctx: Context, section: Section) -> None:
     model_gamma = DecisionParams().pickup_height_exponent
     if humans_gamma is not None and humans_gamma != model_gamma:
         own = model_prediction(
-            dataset, "pickup", params=DecisionParams(pickup_height_exponent=humans_gamma)
+            pickups, "pickup", params=DecisionParams(pickup_height_exponent=humans_gamma)
         )
         own_mean = float(own.summary.set_index("statistic").loc["mean", "ours"])
         section.add(
@@ -151,7 +169,7 @@ def build_model(dataset: Dataset, ctx: Context, section: Section) -> None:
         "jobs": ctx.jobs,
         "executor": ctx.executor,
     }
-    fits = [fit_pickup(dataset, **options), fit_pass(dataset, **options)]
+    fits = [fit_pickup(pickups, **options), fit_pass(hhi_table(dataset, ctx, "pass"), **options)]
     section.add(
         Text(
             "sigma and delta fitted to the HHI decisions by maximum likelihood "
@@ -168,11 +186,19 @@ def build_model(dataset: Dataset, ctx: Context, section: Section) -> None:
 
 
 STAGES = [
-    Stage("trees", "Decision trees (HHI)", "Section 2.2.1", build_trees),
+    Stage(
+        "trees",
+        "Decision trees (HHI)",
+        "Section 2.2.1",
+        build_trees,
+        sessions=(DECISION_TABLES,),
+        parts=("pickup", "pass"),
+    ),
     Stage(
         "model-validation",
         "Decision model: validation and fitted parameters",
         "Section 3.1",
         build_model,
+        sessions=(DECISION_TABLES,),
     ),
 ]

@@ -4,12 +4,19 @@ per condition (Figure 8) and their earth mover's distances at pair and individua
 from __future__ import annotations
 
 import warnings
+from typing import Any
 
 import numpy as np
 from scipy import stats
 
 from papa_analysis.errors import NotIdentifiableError
-from papa_analysis.heatmaps import dataset_signatures, mean_emd_per_unit, pairwise_emd
+from papa_analysis.heatmaps import (
+    Signatures,
+    dataset_signatures,
+    mean_emd_per_unit,
+    pairwise_emd,
+    trajectory_histogram,
+)
 from papa_analysis.io.dataset import Dataset
 from papa_analysis.paper_results import (
     printed_anova,
@@ -21,8 +28,16 @@ from papa_analysis.paper_results import (
 from papa_analysis.report.document import Comparison, Figure, Missing, Section, Table, Text
 from papa_analysis.report.figures import MIN_UNITS, condition_heatmaps, group_values_axes
 from papa_analysis.report.render import PAGE_WIDTH_IN
-from papa_analysis.report.runner import Context, Stage
-from papa_analysis.report.sections._common import ALPHA, fmt_p, new_axes, sessions_of, verdict
+from papa_analysis.report.runner import Context, SessionWork, Stage
+from papa_analysis.report.sections._common import (
+    ALPHA,
+    by_session,
+    fmt_p,
+    join_tables,
+    new_axes,
+    sessions_of,
+    verdict,
+)
 from papa_analysis.stats import division_of_labour, emd_comparisons, pass_percentages
 from papa_analysis.stats.measures import GroupComparison
 
@@ -224,13 +239,42 @@ def build_passes(dataset: Dataset, ctx: Context, section: Section) -> None:
     )
 
 
+def _session_trajectories(one: Dataset, ctx: Context) -> dict[str, Any]:
+    """One session's Figure 8 histogram and frame rows, and its pair and actor signatures."""
+    return {
+        "heatmap": trajectory_histogram(one.frames, bins="figure8", geometry=one.geometry),
+        "rows": len(one.frames),
+        "pair": dataset_signatures(one, level="pair"),
+        "actor": dataset_signatures(one, level="actor"),
+    }
+
+
+TRAJECTORIES = SessionWork("trajectories", _session_trajectories)
+
+
+def _joined_signatures(parts: list[Signatures]) -> Signatures:
+    """The sessions' signatures as one stack, in session order."""
+    return Signatures(
+        join_tables([p.index for p in parts]),
+        np.concatenate([p.counts for p in parts]),
+        parts[0].x_edges,
+        parts[0].y_edges,
+    )
+
+
 def build_trajectories(dataset: Dataset, ctx: Context, section: Section) -> None:
     """Heat maps per condition and EMD between trajectory signatures (pair and individual).
 
     Runs on any dataset with hand positions: with one condition only, the heat map and the
     EMDs within that condition are shown and the across-condition tests are left out.
     """
-    fig, panels = condition_heatmaps(dataset.frames, dataset.sessions, dataset.geometry, CONDITIONS)
+    parts = ctx.session_results(TRAJECTORIES)
+    fig, panels = condition_heatmaps(
+        {sid: (p["heatmap"], p["rows"]) for sid, p in parts},
+        dataset.sessions,
+        dataset.geometry,
+        CONDITIONS,
+    )
     section.add(
         Figure(
             "fig8_heatmaps_by_condition",
@@ -240,8 +284,9 @@ def build_trajectories(dataset: Dataset, ctx: Context, section: Section) -> None
         ),
         Table("heatmap_panels", panels, "Sessions and frame rows behind each heat map."),
     )
-    pair_sig = dataset_signatures(dataset, level="pair")
-    actor_sig = dataset_signatures(dataset, level="actor")
+    pair_sig, actor_sig = (
+        _joined_signatures([p[level] for p in by_session(parts)]) for level in ("pair", "actor")
+    )
     engine = {"jobs": ctx.jobs, "executor": ctx.executor, "progress": False}
     pairs = pairwise_emd(pair_sig, within=("condition", "block"), **engine)
     # Actors are compared only with actors standing on the same side in the same block: in
@@ -332,5 +377,6 @@ STAGES = [
         "Trajectory heat maps and EMD",
         "Section 4.2.2, Figure 8",
         build_trajectories,
+        sessions=(TRAJECTORIES,),
     ),
 ]

@@ -4,14 +4,17 @@ peak-speed summaries and the 14-subtask table with the distance-speed correlatio
 from __future__ import annotations
 
 import warnings
+from typing import Any
 
+import numpy as np
 import pandas as pd
 
 from papa_analysis.errors import NotIdentifiableError
-from papa_analysis.events import movement_segments
+from papa_analysis.events import movement_segments, subtask_segments
 from papa_analysis.heatmaps import plot_heatmap, trajectory_histogram
 from papa_analysis.io.dataset import Dataset
 from papa_analysis.kinematics import (
+    SegmentProfiles,
     distance_speed_correlation,
     group_profiles,
     peak_summary,
@@ -22,15 +25,50 @@ from papa_analysis.kinematics import (
 from papa_analysis.paper_results import finding
 from papa_analysis.report.document import Comparison, Figure, Missing, Section, Table, Text
 from papa_analysis.report.figures import MIN_UNITS
-from papa_analysis.report.runner import Context, Stage
+from papa_analysis.report.runner import Context, SessionWork, Stage
 from papa_analysis.report.sections._common import (
     ALPHA,
+    by_session,
     fmt_p,
+    join_tables,
     new_axes,
-    segments,
     sessions_of,
     verdict,
 )
+
+
+def _session_movement(one: Dataset, ctx: Context) -> dict[str, Any]:
+    """One HHI session's subtask segments and their speed profiles, and its heat map.
+
+    Without a tracked disc there are no subtasks: the session's speed-segmented reaches
+    instead, with the reason.
+    """
+    frames = one.frames
+    hist = trajectory_histogram(frames, bins="figure5", geometry=one.geometry)
+    try:
+        segs = subtask_segments(one).segments
+    except NotIdentifiableError as exc:
+        moves = movement_segments(frames, blocks=one.blocks)
+        moves = moves[~moves["truncated"].astype(bool)].assign(subtask="movement")
+        profiles = segment_profiles(frames, moves) if len(moves) else None
+        return {"histogram": hist, "why": str(exc), "segments": moves, "profiles": profiles}
+    return {
+        "histogram": hist,
+        "why": None,
+        "segments": segs,
+        "profiles": segment_profiles(frames, segs),
+    }
+
+
+MOVEMENT = SessionWork("movement", _session_movement, conditions=("HHI",))
+
+
+def _joined_profiles(parts: list[SegmentProfiles]) -> SegmentProfiles:
+    """The sessions' profiles as one, rows in session order and numbered again."""
+    table = join_tables([p.segments for p in parts])
+    table["segment"] = np.arange(len(table))
+    profiles = np.concatenate([p.profiles for p in parts])
+    return SegmentProfiles(segments=table, profiles=profiles, rel_time=parts[0].rel_time)
 
 
 def build(dataset: Dataset, ctx: Context, section: Section) -> None:
@@ -38,18 +76,21 @@ def build(dataset: Dataset, ctx: Context, section: Section) -> None:
     hhi = sessions_of(dataset, "HHI")
     if not hhi:
         raise NotIdentifiableError("the dataset has no HHI sessions")
-    frames = dataset.frames[dataset.frames["session_id"].isin(hhi)]
-    try:
-        segs = segments(dataset, ctx).segments
-    except NotIdentifiableError as exc:
-        _movements_only(frames, dataset, hhi, section, str(exc))
-        return
-    segs = segs[segs["session_id"].isin(hhi)]
-    profiles = segment_profiles(frames, segs)
+    results = ctx.session_results(MOVEMENT)
     example = hhi[0]
-    hist = trajectory_histogram(
-        frames[frames["session_id"] == example], bins="figure5", geometry=dataset.geometry
-    )
+    hist = dict(results)[example]["histogram"]
+    parts = by_session(results)
+    why = [p["why"] for p in parts if p["why"]]
+    if why:
+        if len(why) < len(parts):
+            raise NotIdentifiableError(
+                f"{len(why)} of the {len(parts)} HHI sessions have no subtask segments "
+                f"({why[0]}), the others do: the movements cannot be compared"
+            )
+        _movements_only(parts, hist, example, dataset, section, why[0])
+        return
+    segs = join_tables([p["segments"] for p in parts])
+    profiles = _joined_profiles([p["profiles"] for p in parts])
     fig, (left, right) = new_axes(2)
     plot_heatmap(hist, ax=left, geometry=dataset.geometry, title=f"pair {example}")
     group = group_profiles(profiles)
@@ -123,19 +164,19 @@ def build(dataset: Dataset, ctx: Context, section: Section) -> None:
 
 
 def _movements_only(
-    frames: pd.DataFrame, dataset: Dataset, hhi: list[str], section: Section, why: str
+    parts: list[dict[str, Any]],
+    hist: Any,
+    example: str,
+    dataset: Dataset,
+    section: Section,
+    why: str,
 ) -> None:
     """Without a tracked disc there are no subtasks: profile every speed-segmented reach."""
-    moves = movement_segments(frames, blocks=dataset.blocks)
-    moves = moves[~moves["truncated"].astype(bool)].assign(subtask="movement")
+    moves = join_tables([p["segments"] for p in parts])
     if moves.empty:
         raise NotIdentifiableError("no complete hand movement was found in the HHI frames")
-    profiles = segment_profiles(frames, moves)
+    profiles = _joined_profiles([p["profiles"] for p in parts if p["profiles"] is not None])
     fig, (left, right) = new_axes(2)
-    example = hhi[0]
-    hist = trajectory_histogram(
-        frames[frames["session_id"] == example], bins="figure5", geometry=dataset.geometry
-    )
     plot_heatmap(hist, ax=left, geometry=dataset.geometry, title=f"pair {example}")
     drawn = plot_speed_profile(meaningful_band(group_profiles(profiles)), ax=right)
     section.add(
@@ -172,4 +213,6 @@ def meaningful_band(group: pd.DataFrame) -> pd.DataFrame:
     return group.assign(ci_low=group["ci_low"].mask(few), ci_high=group["ci_high"].mask(few))
 
 
-STAGES = [Stage("movement", "Movement (HHI)", "Section 2.2.2, Figure 5", build)]
+STAGES = [
+    Stage("movement", "Movement (HHI)", "Section 2.2.2, Figure 5", build, sessions=(MOVEMENT,))
+]
