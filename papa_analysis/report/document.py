@@ -37,6 +37,17 @@ class Figure:
 
 
 @dataclass(frozen=True)
+class DrawnFigure:
+    """A :class:`Figure` already drawn to PNG and SVG (the stage's worker draws its own
+    figures, so that drawing runs side by side and no figure object is sent back)."""
+
+    name: str
+    png: bytes
+    svg: bytes
+    caption: str
+
+
+@dataclass(frozen=True)
 class Table:
     """A table; ``name`` becomes ``tables/<name>.csv``. ``caption`` says what a row is.
 
@@ -59,7 +70,7 @@ class Missing:
     why: str
 
 
-Block = Text | Code | Figure | Table | Missing
+Block = Text | Code | Figure | DrawnFigure | Table | Missing
 
 
 @dataclass(frozen=True)

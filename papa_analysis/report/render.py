@@ -20,7 +20,15 @@ import matplotlib.pyplot as plt
 import pandas as pd
 from PIL import Image
 
-from papa_analysis.report.document import Code, Figure, Missing, Section, Table, Text
+from papa_analysis.report.document import (
+    Code,
+    DrawnFigure,
+    Figure,
+    Missing,
+    Section,
+    Table,
+    Text,
+)
 
 #: Tables with more rows as shown (and text blocks with more lines) than this are folded
 #: into ``<details>``, a table with its CSV linked.
@@ -133,19 +141,28 @@ def _render_block(block: object, out: Path) -> tuple[str, str]:
             f"> **Not computed:** {block.what} — {block.why}",
         )
     if isinstance(block, Figure):
+        return _render_figure(drawn(block), out)
+    if isinstance(block, DrawnFigure):
         return _render_figure(block, out)
     if isinstance(block, Table):
         return _render_table(block, out)
     raise TypeError(f"cannot render {type(block).__name__}")
 
 
-def _render_figure(block: Figure, out: Path) -> tuple[str, str]:
-    buffer = io.BytesIO()
-    block.figure.savefig(buffer, format="png", dpi=FIGURE_DPI, bbox_inches="tight")
-    (out / "figures" / f"{block.name}.png").write_bytes(buffer.getvalue())
-    block.figure.savefig(out / "figures" / f"{block.name}.svg", bbox_inches="tight")
+def drawn(block: Figure) -> DrawnFigure:
+    """Draw ``block``'s figure to PNG and SVG bytes, and close it."""
+    png, svg = io.BytesIO(), io.BytesIO()
+    block.figure.savefig(png, format="png", dpi=FIGURE_DPI, bbox_inches="tight")
+    block.figure.savefig(svg, format="svg", bbox_inches="tight")
     plt.close(block.figure)
-    width_px, height_px = Image.open(io.BytesIO(buffer.getvalue())).size
+    return DrawnFigure(block.name, png.getvalue(), svg.getvalue(), block.caption)
+
+
+def _render_figure(block: DrawnFigure, out: Path) -> tuple[str, str]:
+    (out / "figures" / f"{block.name}.png").write_bytes(block.png)
+    (out / "figures" / f"{block.name}.svg").write_bytes(block.svg)
+    buffer = io.BytesIO(block.png)
+    width_px, height_px = Image.open(buffer).size
     # Shown 1.2x its drawn size on screen (CSS inches), at its drawn size on paper; never
     # wider than the text column, so a figure cannot widen the page.
     width_in = width_px / FIGURE_DPI

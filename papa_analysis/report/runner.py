@@ -39,8 +39,8 @@ from papa_analysis.inputs import require_instance
 from papa_analysis.io.dataset import Dataset
 from papa_analysis.io.paths import as_path
 from papa_analysis.parallel import default_jobs
-from papa_analysis.report.document import Comparison, Missing, Section, Table, Text
-from papa_analysis.report.render import FIGURE_STYLE, write_outputs
+from papa_analysis.report.document import Comparison, Figure, Missing, Section, Table, Text
+from papa_analysis.report.render import FIGURE_STYLE, drawn, write_outputs
 
 
 @dataclass
@@ -225,8 +225,12 @@ def _stage_results(
     # without fork runs everything here, one task after the other.
     workers = n_jobs if n_jobs > 1 and ctx.executor is None and fork else 1
     inner = ctx if workers == 1 else replace(ctx, jobs=1, shared={})
+    start = time.perf_counter()
     session_warnings = _session_phase(dataset, stages, inner, path, workers)
     ctx.shared[_SESSION_KEY] = inner.shared[_SESSION_KEY]
+    timings: list[dict[str, Any]] = [
+        {"stage": "per-session work", "seconds": time.perf_counter() - start}
+    ]
     tasks = [(i, part) for i, stage in enumerate(stages) for part in (stage.parts or (_WHOLE,))]
     bar = tqdm(total=len(tasks), desc="report", disable=not progress, leave=False)
     done: dict[int, list[tuple[Section, list[dict[str, str]], float]]] = {}
@@ -240,7 +244,6 @@ def _stage_results(
     bar.close()
     sections: list[Section] = []
     caught: list[dict[str, str]] = []
-    timings: list[dict[str, Any]] = []
     for i, stage in enumerate(stages):
         section = _joined(stage, [r[0] for r in done[i]])
         caught += session_warnings.get(stage.key, []) + [w for r in done[i] for w in r[1]]
@@ -285,6 +288,8 @@ def _run_stage(
                 stage.build(dataset, ctx, section, part)
         except PapaError as exc:
             section.add(Missing(stage.title, str(exc)))
+        # drawn here, in the stage's worker: side by side, and no figure is sent back
+        section.blocks = [drawn(b) if isinstance(b, Figure) else b for b in section.blocks]
     return section, _recorded(stage.key, recorded), time.perf_counter() - start
 
 

@@ -13,6 +13,8 @@ import pytest
 from papa_analysis.errors import NotIdentifiableError
 from papa_analysis.io import load_dataset
 from papa_analysis.report import Comparison, Context, Figure, Stage, Table, Text, build_report
+from papa_analysis.report.document import Missing
+from papa_analysis.report.runner import SessionWork
 from tests.conftest import EXAMPLE
 
 
@@ -63,7 +65,7 @@ def test_report_writes_every_output(tmp_path):
     assert "## Working section" in md and "![A line.](figures/line.png)" in md
     prov = json.loads((out / "provenance.json").read_text())
     assert prov["seed"] == 3 and len(prov["dataset_hash"]) == 64
-    assert set(prov["timings_s"]) == {"ok", "nopass"}
+    assert set(prov["timings_s"]) == {"per-session work", "ok", "nopass"}
 
 
 def test_missing_section_says_why_and_warnings_are_listed(tmp_path):
@@ -127,3 +129,57 @@ def test_long_tables_fold_and_wide_tables_scroll_in_their_box(tmp_path):
     assert page.count("<div class='scroll'>") >= 2
     md = (out / "report.md").read_text()
     assert "40 rows in [`tables/long.csv`]" in md and "| 2 |" in md
+
+
+def _frames_seen(one, ctx):
+    """Per-session work: which sessions' frames it was given, and how many rows."""
+    if one.sessions["session_id"].iloc[0] == "S02" and ctx.options.get("fail"):
+        raise NotIdentifiableError("S02 has no disc")
+    warnings.warn(f"looked at {one.sessions['session_id'].iloc[0]}", UserWarning, stacklevel=1)
+    return sorted(one.frames["session_id"].astype(str).unique()), len(one.frames)
+
+
+SEEN = SessionWork("seen", _frames_seen)
+
+
+def _uses_seen(dataset, ctx, section, part):
+    results = ctx.session_results(SEEN)
+    section.add(Text(f"part {part}: {results}"))
+
+
+def test_session_work_sees_one_session_at_a_time_from_memory_or_disk(tmp_path):
+    stages = [Stage("s", "S", "", _uses_seen, sessions=(SEEN,), parts=("a", "b"))]
+    whole = load_dataset(EXAMPLE)
+    lean = load_dataset(EXAMPLE, frames=False)
+    assert lean.frames.empty and list(lean.frames.columns) == list(whole.frames.columns)
+    reports = [
+        build_report(whole, tmp_path / "memory", stages, progress=False),
+        build_report(lean, tmp_path / "disk", stages, dataset_path=EXAMPLE, progress=False),
+        build_report(
+            lean, tmp_path / "two", stages, dataset_path=EXAMPLE, progress=False,
+            context=Context(jobs=2),
+        ),
+    ]  # fmt: skip
+    texts = [[b.text for b in r.sections[1].blocks] for r in reports]
+    rows = len(whole.frames[whole.frames["session_id"] == "S01"])
+    assert texts[0] == [
+        f"part a: [('S01', (['S01'], {rows})), ('S02', (['S02'], {len(whole.frames) - rows}))]",
+        f"part b: [('S01', (['S01'], {rows})), ('S02', (['S02'], {len(whole.frames) - rows}))]",
+    ]
+    assert texts[1] == texts[0] and texts[2] == texts[0]
+    md = [(r.out / "report.md").read_text() for r in reports]
+    assert md[1] == md[0] and md[2] == md[0]
+    assert f"and {len(whole.frames):,} frame rows" in md[1]
+    # the work's warnings are listed under the stage that declared it
+    assert reports[1].warnings.values.tolist() == [
+        ["s", "UserWarning", "looked at S01"],
+        ["s", "UserWarning", "looked at S02"],
+    ]
+
+
+def test_an_error_of_the_session_work_is_the_stages_reason(tmp_path):
+    stages = [Stage("s", "S", "", _uses_seen, sessions=(SEEN,), parts=("a", "b"))]
+    ctx = Context(options={"fail": True})
+    result = build_report(load_dataset(EXAMPLE), tmp_path / "r", stages, context=ctx)
+    blocks = result.sections[1].blocks
+    assert blocks == [Missing("S", "S02 has no disc")]  # both parts failed: said once

@@ -67,7 +67,7 @@ def test_stages_in_parallel_give_the_same_report(small_study, one_process_report
         ).read_bytes(), name
     assert (one / "report.md").read_text() == (parallel.out / "report.md").read_text()
     pd.testing.assert_frame_equal(one_process_report.warnings, parallel.warnings)
-    assert list(parallel.timings["stage"]) == [s.key for s in STAGES]
+    assert list(parallel.timings["stage"]) == ["per-session work"] + [s.key for s in STAGES]
 
 
 def test_dataset_without_hai_says_why(small_study, tmp_path):
