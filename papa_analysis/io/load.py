@@ -176,6 +176,57 @@ def iter_sessions(path: str | Path, *, columns: ColumnSelection = None) -> Itera
     )
 
 
+def read_session_frames(path: str | Path, session_id: str, *, fast: bool = False) -> pd.DataFrame:
+    """One session's frames, typed as :func:`load_dataset` types them, read alone.
+
+    Only the session's own files are read and checked (their recorded rows, size and hash,
+    and the column types); the checks against the other tables are
+    :func:`load_dataset`'s. For a caller that validated the dataset once
+    (``load_dataset(path, frames=False)``) and then reads it one session at a time.
+
+    Parameters
+    ----------
+    path : str or Path
+        The dataset folder.
+    session_id : str
+        The session.
+    fast : bool
+        Skip the SHA-256 of the file.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The session's frames (no rows when it has none).
+
+    Raises
+    ------
+    DatasetError
+        When the descriptor or the session's file has an error.
+
+    Examples
+    --------
+    >>> len(read_session_frames("tests/data/example-dataset", "S01")) > 0
+    True
+    """
+    folder = _folder(path)
+    descriptor, problems = read_descriptor(folder)
+    if descriptor is None:
+        raise DatasetError(str(folder), problems)
+    _raise_or_warn(str(folder), problems)
+    resource = descriptor.resources["frames"]
+    parts = []
+    for rel in resource.paths:
+        if resource.session_of(rel) not in (session_id, None):
+            continue
+        part, found = _read_file(folder, resource, rel, [str(session_id)], None, fast)
+        _raise_or_warn(str(folder), found)
+        if part is not None:
+            parts.append(part)
+    if not parts:
+        return _empty_frames()
+    return parts[0] if len(parts) == 1 else _concat(parts)
+
+
 def validate_tables(dataset: Dataset) -> list[Problem]:
     """Check an in-memory :class:`Dataset` (e.g. fresh from the simulator) like a folder.
 

@@ -106,7 +106,9 @@ class Stage:
 
     ``sessions`` is the per-session work the stage reads; with ``parts``, ``build`` is
     called as ``build(dataset, ctx, section, part)`` once per part, each in its own task,
-    and the parts' blocks, comparisons and warnings are joined in order.
+    and the parts' blocks, comparisons and warnings are joined in order. ``weight`` is the
+    relative cost of one task, for scheduling only: side by side, heavier tasks start
+    first, so that a long one does not start last (the report does not depend on it).
     """
 
     key: str
@@ -115,6 +117,7 @@ class Stage:
     build: Callable[..., None]
     sessions: tuple[SessionWork, ...] = ()
     parts: tuple[Any, ...] = ()
+    weight: float = 1.0
 
 
 _SESSION_KEY = "__sessions__"
@@ -232,22 +235,25 @@ def _stage_results(
         {"stage": "per-session work", "seconds": time.perf_counter() - start}
     ]
     tasks = [(i, part) for i, stage in enumerate(stages) for part in (stage.parts or (_WHOLE,))]
+    if workers > 1:  # heaviest first (stable): the last task to start is a short one
+        tasks.sort(key=lambda task: -stages[task[0]].weight)
     bar = tqdm(total=len(tasks), desc="report", disable=not progress, leave=False)
-    done: dict[int, list[tuple[Section, list[dict[str, str]], float]]] = {}
-    for (i, _), result in zip(
+    done: dict[tuple[int, int], tuple[Section, list[dict[str, str]], float]] = {}
+    for (i, part), result in zip(
         tasks, _fork_map(_stage_task, len(tasks), (dataset, stages, inner, tasks), workers),
         strict=True,
     ):  # fmt: skip
         bar.set_postfix_str(stages[i].key)
         bar.update()
-        done.setdefault(i, []).append(result)
+        done[i, (stages[i].parts or (_WHOLE,)).index(part)] = result
     bar.close()
     sections: list[Section] = []
     caught: list[dict[str, str]] = []
     for i, stage in enumerate(stages):
-        section = _joined(stage, [r[0] for r in done[i]])
-        caught += session_warnings.get(stage.key, []) + [w for r in done[i] for w in r[1]]
-        timings.append({"stage": stage.key, "seconds": sum(r[2] for r in done[i])})
+        parts = [done[i, k] for k in range(len(stage.parts or (_WHOLE,)))]
+        section = _joined(stage, [r[0] for r in parts])
+        caught += session_warnings.get(stage.key, []) + [w for r in parts for w in r[1]]
+        timings.append({"stage": stage.key, "seconds": sum(r[2] for r in parts)})
         sections.append(section)
     return sections, caught, timings
 
@@ -328,13 +334,18 @@ def _session_phase(
         for sid, c in conditions.items()
     ]
     todo = [(sid, w) for sid, w in todo if w]
+    # sessions with the most work first (stable), so that a heavy one does not start last;
+    # results and warnings are then taken in the sessions table's order
+    submitted = sorted(range(len(todo)), key=lambda k: -len(todo[k][1]))
     from_disk = path is not None and dataset.frames.empty
-    payload = (dataset, path if from_disk else None, todo, ctx)
+    payload = (dataset, path if from_disk else None, [todo[k] for k in submitted], ctx)
+    outputs = dict(
+        zip(submitted, _fork_map(_session_task, len(todo), payload, workers), strict=True)
+    )
     results: dict[str, list[tuple[str, Any]]] = {key: [] for key in works}
     caught: dict[str, list[dict[str, str]]] = {}
-    for (sid, _), (values, recorded) in zip(
-        todo, _fork_map(_session_task, len(todo), payload, workers), strict=True
-    ):
+    for k, (sid, _) in enumerate(todo):
+        values, recorded = outputs[k]
         for key, value in values.items():
             results[key].append((sid, value))
             stage_key = works[key][1]
@@ -366,9 +377,9 @@ def _session_task(index: int) -> tuple[dict[str, Any], dict[str, list[tuple[str,
 def session_dataset(dataset: Dataset, session_id: str, path: Path | None = None) -> Dataset:
     """Every participant and one session's rows of the other tables.
 
-    Read from the dataset folder ``path`` when given (its files were checked when the
-    report loaded the dataset, so hashes are not computed again), else cut from
-    ``dataset``.
+    The small tables are cut from ``dataset``; the frames too, or, when ``path`` is given,
+    read from the session's file in that dataset folder (whose files the report checked
+    when it loaded the dataset, so the hash is not computed again).
 
     Examples
     --------
@@ -377,25 +388,27 @@ def session_dataset(dataset: Dataset, session_id: str, path: Path | None = None)
     >>> one.sessions["session_id"].tolist(), one.frames["session_id"].astype(str).unique().tolist()
     (['S01'], ['S01'])
     """
-    if path is not None:
-        from papa_analysis.io import load_dataset
-        from papa_analysis.io.problems import DatasetWarning
-
-        with warnings.catch_warnings():
-            # the report's load already listed every warning of this dataset
-            warnings.simplefilter("ignore", DatasetWarning)
-            return load_dataset(path, sessions=[session_id], fast=True)
 
     def rows(table: pd.DataFrame) -> pd.DataFrame:
         return table[(table["session_id"].astype(str) == session_id).to_numpy()].reset_index(
             drop=True
         )
 
+    if path is None:
+        frames = rows(dataset.frames)
+    else:
+        from papa_analysis.io.load import read_session_frames
+        from papa_analysis.io.problems import DatasetWarning
+
+        with warnings.catch_warnings():
+            # the report's load already listed every warning of this dataset
+            warnings.simplefilter("ignore", DatasetWarning)
+            frames = read_session_frames(path, session_id, fast=True)
     return dataset.with_tables(
         sessions=rows(dataset.sessions),
         blocks=rows(dataset.blocks),
         trials=rows(dataset.trials),
-        frames=rows(dataset.frames),
+        frames=frames,
     )
 
 

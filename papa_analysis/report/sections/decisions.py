@@ -193,6 +193,7 @@ STAGES = [
         build_trees,
         sessions=(DECISION_TABLES,),
         parts=("pickup", "pass"),
+        weight=9,
     ),
     Stage(
         "model-validation",
@@ -200,5 +201,6 @@ STAGES = [
         "Section 3.1",
         build_model,
         sessions=(DECISION_TABLES,),
+        weight=13,
     ),
 ]

@@ -378,5 +378,6 @@ STAGES = [
         "Section 4.2.2, Figure 8",
         build_trajectories,
         sessions=(TRAJECTORIES,),
+        weight=18,
     ),
 ]

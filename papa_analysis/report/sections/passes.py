@@ -112,4 +112,4 @@ def build(dataset: Dataset, ctx: Context, section: Section) -> None:
     ]
 
 
-STAGES = [Stage("passes", "Pass locations (HHI)", "Section 2.2.1, Figure 4", build)]
+STAGES = [Stage("passes", "Pass locations (HHI)", "Section 2.2.1, Figure 4", build, weight=3)]
