@@ -1,8 +1,8 @@
 """Peak memory of ``papa simulate`` and ``papa report`` as sessions grow (target: flat).
 
 Each command runs in a fresh process, as a user meets it; its peak resident set size comes
-from the kernel's accounting of the finished child (``getrusage(RUSAGE_CHILDREN)`` in a
-small launcher, as in ``bench_memory.py``). Both run with ``--jobs 1``, so the figure is
+from the kernel's accounting of the finished child (``bench_memory.peak_rss_mb``: a small
+launcher process, ``getrusage(RUSAGE_CHILDREN)``). Both run with ``--jobs 1``, so the figure is
 one process's whole peak (with more jobs each worker holds about one session more).
 
 Baselines, measured in the same run on the same folders, the all-in-memory approach both
@@ -24,11 +24,12 @@ Run: ``.venv/bin/python benchmarks/bench_memory_study.py [--sessions 6 30 90]``.
 from __future__ import annotations
 
 import argparse
-import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from bench_memory import peak_rss_mb
 
 BIN = Path(sys.executable).parent
 WHOLE_SIMULATE = (
@@ -38,26 +39,6 @@ WHOLE_SIMULATE = (
     "sys.argv[1], validate=False)"
 )
 WHOLE_LOAD = "import sys; from papa_analysis.io import load_dataset; load_dataset(sys.argv[1])"
-#: A small launcher runs each measured command, so the child's peak RSS is its own: a child
-#: forked straight from this process would start from this process's image.
-LAUNCHER = (
-    "import resource, subprocess, sys; "
-    "code = subprocess.run(sys.argv[1:], stdout=subprocess.DEVNULL, "
-    "stderr=subprocess.DEVNULL).returncode; "
-    "print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss); sys.exit(code)"
-)
-
-
-def peak_rss_mb(args: list[str]) -> tuple[float, float]:
-    """Peak RSS (MB) and wall time (s) of a fresh process running ``args``."""
-    start = time.perf_counter()
-    done = subprocess.run(
-        [sys.executable, "-c", LAUNCHER, *args], capture_output=True, text=True, check=False
-    )
-    seconds = time.perf_counter() - start
-    if done.returncode != 0:
-        raise SystemExit(f"{' '.join(args)} failed (exit {done.returncode})")
-    return int(done.stdout.split()[-1]) / 1024, seconds
 
 
 def main() -> None:

@@ -12,6 +12,7 @@ Target (issue 20): >= 1.7x faster on 2 cores.
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 import tempfile
@@ -34,6 +35,8 @@ def same_report(a: Path, b: Path) -> bool:
 
 
 def main() -> None:
+    # the machine may be shared: the ratio means something only on two otherwise idle cores
+    before = os.getloadavg()[0]
     with tempfile.TemporaryDirectory() as tmp:
         data = Path(tmp) / "default-study"
         timed("simulate", "--out", str(data), "--seed", "2019", "--jobs", "2")
@@ -44,6 +47,7 @@ def main() -> None:
     print(f"  ours, --jobs 2                {ours:7.1f} s  (target >= 1.7x the baseline)")
     print(f"  baseline: --jobs 1            {one:7.1f} s  (x{one / ours:.2f})")
     print(f"  tables and report.md identical: {identical}")
+    print(f"  load average (1 min) before {before:.1f}, after {os.getloadavg()[0]:.1f}")
 
 
 if __name__ == "__main__":

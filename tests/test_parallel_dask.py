@@ -14,7 +14,7 @@ from papa_analysis.fit import fit_pass
 from papa_analysis.io import load_dataset
 from papa_analysis.parallel import open_executor, parallel_map
 from papa_analysis.power import study_power
-from papa_analysis.simulate import Protocol, StudyConfig, simulate_study
+from papa_analysis.simulate import Protocol, StudyConfig, save_simulated_study, simulate_study
 
 SMALL = StudyConfig(protocol=Protocol(n_blocks=2, n_trials=20))
 
@@ -58,6 +58,15 @@ def test_simulation_on_the_cluster_equals_the_local_pool(client, study):
     )
     _assert_same_dataset(local, remote)
     _assert_same_dataset(study, remote)
+
+
+def test_streamed_simulation_on_the_cluster_writes_the_same_files(client, tmp_path):
+    design = {"n_hhi": 2, "n_deception": 1, "n_informed": 1, "random_state": 5, "config": SMALL}
+    local = save_simulated_study(tmp_path / "local", **design, jobs=2).path
+    remote = save_simulated_study(tmp_path / "remote", **design, executor=client).path
+    files = sorted(p.relative_to(local) for p in local.rglob("*") if p.is_file())
+    assert files == sorted(p.relative_to(remote) for p in remote.rglob("*") if p.is_file())
+    assert all((local / f).read_bytes() == (remote / f).read_bytes() for f in files)
 
 
 def test_bootstrap_fit_on_the_cluster_equals_the_local_pool(client, study):

@@ -176,6 +176,50 @@ def iter_sessions(path: str | Path, *, columns: ColumnSelection = None) -> Itera
     )
 
 
+def read_small_tables(path: str | Path) -> Dataset:
+    """Every table but frames, typed, and the metadata, with no check beyond reading.
+
+    The frames table has its columns and no rows. For a caller that checks the folder at
+    the same time, with :func:`load_dataset` (``frames=False``) or :func:`validate_dataset`,
+    and must not trust the tables before that check passes, as the report does.
+
+    Raises
+    ------
+    DatasetError
+        When the descriptor or a table cannot be read at all.
+
+    Examples
+    --------
+    >>> small = read_small_tables("tests/data/example-dataset")
+    >>> len(small.sessions), len(small.frames)
+    (2, 0)
+    """
+    folder = _folder(path)
+    descriptor, problems = read_descriptor(folder)
+    if descriptor is None:
+        raise DatasetError(str(folder), problems)
+    tables: dict[str, pd.DataFrame] = {}
+    for name in TABLES:
+        if name == "frames" or name not in descriptor.resources:
+            continue
+        table, _, found = _read_resource(folder, descriptor, name, None, None, fast=True)
+        problems += found
+        if table is not None:
+            tables[name] = table
+    missing = [n for n in ("participants", "sessions", "blocks", "trials") if n not in tables]
+    if missing or any(p.severity == "error" for p in problems):
+        raise DatasetError(str(folder), problems)
+    return Dataset(
+        participants=tables["participants"],
+        sessions=tables["sessions"],
+        blocks=tables["blocks"],
+        trials=tables["trials"],
+        frames=_empty_frames(),
+        questionnaire=tables.get("questionnaire"),
+        meta=descriptor.meta,
+    )
+
+
 def read_session_frames(path: str | Path, session_id: str, *, fast: bool = False) -> pd.DataFrame:
     """One session's frames, typed as :func:`load_dataset` types them, read alone.
 

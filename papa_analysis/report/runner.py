@@ -45,7 +45,7 @@ from papa_analysis.report.render import FIGURE_STYLE, drawn, write_outputs
 
 @dataclass
 class Context:
-    """What stages share: options, and results one stage computes for later ones.
+    """What stages share: options, and the per-session work done before them.
 
     ``random_state`` is the one integer seed every stage passes, unchanged, to each random
     step (see :func:`papa_analysis.report.study.report_dataset`).
@@ -57,12 +57,6 @@ class Context:
     executor: Any = None
     options: dict[str, Any] = field(default_factory=dict)
     shared: dict[str, Any] = field(default_factory=dict)
-
-    def cached(self, key: str, compute: Callable[[], Any]) -> Any:
-        """``compute()`` once per report; later stages get the same object."""
-        if key not in self.shared:
-            self.shared[key] = compute()
-        return self.shared[key]
 
     def session_results(self, work: SessionWork) -> list[tuple[str, Any]]:
         """``(session_id, result)`` of ``work`` for each session it ran on, in the order of
@@ -149,6 +143,7 @@ def build_report(
     context: Context | None = None,
     dataset_path: str | Path | None = None,
     progress: bool = False,
+    check: Callable[[], Any] | None = None,
 ) -> ReportResult:
     """Run ``stages`` on ``dataset`` and write the report under ``out``.
 
@@ -170,6 +165,10 @@ def build_report(
         each session's frames from there, one session at a time.
     progress : bool, default False
         Show a progress bar per stage.
+    check : callable, optional
+        A check of the dataset (``lambda: load_dataset(folder, frames=False)``), run in this
+        process while the workers do the per-session work (before it, with one job); an
+        exception from it stops the report before any stage runs.
 
     Returns
     -------
@@ -193,7 +192,7 @@ def build_report(
     # Figures drawn by every stage, and their rendering, share the report's text sizes.
     with plt.rc_context(FIGURE_STYLE):
         path = None if dataset_path is None else as_path(dataset_path, "dataset folder")
-        sections, caught, timings = _stage_results(dataset, stages, ctx, progress, path)
+        sections, caught, timings = _stage_results(dataset, stages, ctx, progress, path, check)
         warnings_df = pd.DataFrame(
             _skipped(sections) + caught, columns=["stage", "category", "message"]
         ).drop_duplicates(ignore_index=True)
@@ -219,7 +218,12 @@ def build_report(
 
 
 def _stage_results(
-    dataset: Dataset, stages: Sequence[Stage], ctx: Context, progress: bool, path: Path | None
+    dataset: Dataset,
+    stages: Sequence[Stage],
+    ctx: Context,
+    progress: bool,
+    path: Path | None,
+    check: Callable[[], Any] | None,
 ) -> tuple[list[Section], list[dict[str, str]], list[dict[str, Any]]]:
     n_jobs = default_jobs() if ctx.jobs is None else ctx.jobs
     fork = "fork" in multiprocessing.get_all_start_methods()
@@ -229,7 +233,7 @@ def _stage_results(
     workers = n_jobs if n_jobs > 1 and ctx.executor is None and fork else 1
     inner = ctx if workers == 1 else replace(ctx, jobs=1, shared={})
     start = time.perf_counter()
-    session_warnings = _session_phase(dataset, stages, inner, path, workers)
+    session_warnings = _session_phase(dataset, stages, inner, path, workers, check)
     ctx.shared[_SESSION_KEY] = inner.shared[_SESSION_KEY]
     timings: list[dict[str, Any]] = [
         {"stage": "per-session work", "seconds": time.perf_counter() - start}
@@ -312,11 +316,17 @@ def _stage_task(index: int) -> tuple[Section, list[dict[str, str]], float]:
 
 
 def _session_phase(
-    dataset: Dataset, stages: Sequence[Stage], ctx: Context, path: Path | None, workers: int
+    dataset: Dataset,
+    stages: Sequence[Stage],
+    ctx: Context,
+    path: Path | None,
+    workers: int,
+    check: Callable[[], Any] | None,
 ) -> dict[str, list[dict[str, str]]]:
     """Run every stage's :class:`SessionWork` once per session; results into ``ctx.shared``.
 
-    Returns the warnings raised, under the first stage that declared the work.
+    ``check`` runs here meanwhile. Returns the warnings raised, under the first stage that
+    declared the work.
     """
     works: dict[str, tuple[SessionWork, str]] = {FRAME_FACTS.key: (FRAME_FACTS, "summary")}
     for stage in stages:
@@ -339,9 +349,8 @@ def _session_phase(
     submitted = sorted(range(len(todo)), key=lambda k: -len(todo[k][1]))
     from_disk = path is not None and dataset.frames.empty
     payload = (dataset, path if from_disk else None, [todo[k] for k in submitted], ctx)
-    outputs = dict(
-        zip(submitted, _fork_map(_session_task, len(todo), payload, workers), strict=True)
-    )
+    tasks = _fork_map(_session_task, len(todo), payload, workers, meanwhile=check)
+    outputs = dict(zip(submitted, tasks, strict=True))
     results: dict[str, list[tuple[str, Any]]] = {key: [] for key in works}
     caught: dict[str, list[dict[str, str]]] = {}
     for k, (sid, _) in enumerate(todo):
@@ -422,21 +431,38 @@ def _payload() -> tuple[Any, ...]:
     return _FORKED
 
 
-def _fork_map(func: Callable[[int], Any], n: int, payload: tuple[Any, ...], workers: int) -> Any:
-    """``func(i)`` for ``i`` in ``range(n)``, in order; forked workers inherit ``payload``."""
+def _fork_map(
+    func: Callable[[int], Any],
+    n: int,
+    payload: tuple[Any, ...],
+    workers: int,
+    meanwhile: Callable[[], Any] | None = None,
+) -> Any:
+    """``func(i)`` for ``i`` in ``range(n)``, in order; forked workers inherit ``payload``.
+
+    ``meanwhile`` runs here while the workers start on the tasks (first, with one worker);
+    an exception from it stops the tasks.
+    """
     global _FORKED
     _FORKED = payload
     try:
         if workers <= 1 or n <= 1:
+            if meanwhile is not None:
+                meanwhile()
             for i in range(n):
                 yield func(i)
             return
-        with ProcessPoolExecutor(
+        pool = ProcessPoolExecutor(
             max_workers=min(workers, n), mp_context=multiprocessing.get_context("fork")
-        ) as pool:
+        )
+        try:
             futures = [pool.submit(_one_thread, func, i) for i in range(n)]
+            if meanwhile is not None:
+                meanwhile()
             for future in futures:
                 yield future.result()
+        finally:
+            pool.shutdown(wait=True, cancel_futures=True)
     finally:
         _FORKED = None
 

@@ -10,6 +10,8 @@ from typing import Any
 from papa_analysis import __version__
 from papa_analysis.inputs import RandomState, check_integer, check_random_state, is_integer
 from papa_analysis.io import load_dataset
+from papa_analysis.io.load import read_small_tables
+from papa_analysis.io.problems import DatasetError
 from papa_analysis.report.runner import Context, ReportResult, Stage, build_report
 from papa_analysis.report.sections import decisions, hai, model, movement, passes, published
 
@@ -34,6 +36,13 @@ def report_dataset(
     progress: bool = False,
 ) -> ReportResult:
     """Load the dataset folder ``data`` and write its report.
+
+    Memory: every file is checked on loading, one frames file at a time, and no frame is
+    kept; the stages' per-session work reads one session's frames at a time (one per
+    worker), so the peak is the small tables, the per-session results (segments, speed
+    profiles, decision tables, histograms: they grow with trials, not frames) and about one
+    session's frames per process, flat in the number of sessions
+    (``benchmarks/bench_memory_study.py``).
 
     Parameters
     ----------
@@ -61,9 +70,14 @@ def report_dataset(
     -------
     ReportResult
     """
-    # Every file is checked, one frames file at a time, and no frames are kept: the stages'
-    # per-session work reads each session's frames from the folder when it needs them.
-    dataset = load_dataset(data, frames=False)
+    # The stages' per-session work reads each session's frames from the folder when it
+    # needs them; meanwhile every file is checked here, one frames file at a time (no frame
+    # is kept), and a problem stops the report before any stage runs.
+    try:
+        dataset = read_small_tables(data)
+    except DatasetError:
+        load_dataset(data, frames=False)  # raises with every problem of the folder
+        raise
     target = Path(out) if out is not None else Path("reports") / dataset.meta.name
     ctx = Context(
         random_state=report_seed(random_state),
@@ -71,7 +85,15 @@ def report_dataset(
         executor=executor,
         options={"data": str(data)},
     )
-    return build_report(dataset, target, STAGES, context=ctx, dataset_path=data, progress=progress)
+    return build_report(
+        dataset,
+        target,
+        STAGES,
+        context=ctx,
+        dataset_path=data,
+        progress=progress,
+        check=lambda: load_dataset(data, frames=False),
+    )
 
 
 def report_seed(random_state: RandomState) -> int:

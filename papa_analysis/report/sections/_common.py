@@ -9,7 +9,6 @@ import pandas as pd
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from papa_analysis.errors import NotIdentifiableError
 from papa_analysis.io.dataset import Dataset
 from papa_analysis.report.render import PAGE_WIDTH_IN
 
@@ -24,21 +23,6 @@ def by_session(results: list[tuple[str, Any]]) -> list[Any]:
 def join_tables(tables: list[pd.DataFrame]) -> pd.DataFrame:
     """Per-session tables, one after the other, renumbered."""
     return pd.concat(tables, ignore_index=True) if len(tables) > 1 else tables[0]
-
-
-def experimental(dataset: Dataset) -> Dataset:
-    """Only the experimental blocks (the paper analyses no practice block)."""
-    blocks = dataset.blocks[dataset.blocks["phase"] == "experimental"]
-    if blocks.empty:
-        raise NotIdentifiableError("the dataset has no experimental blocks")
-    if len(blocks) == len(dataset.blocks):
-        return dataset
-    keep = blocks[["session_id", "block"]]
-    return dataset.with_tables(
-        blocks=blocks,
-        trials=dataset.trials.merge(keep, on=["session_id", "block"]),
-        frames=dataset.frames.merge(keep, on=["session_id", "block"]),
-    )
 
 
 def sessions_of(dataset: Dataset, *conditions: str) -> list[str]:
