@@ -40,9 +40,9 @@ def report_dataset(
     Memory: every file is checked on loading, one frames file at a time, and no frame is
     kept; the stages' per-session work reads one session's frames at a time (one per
     worker), so the peak is the small tables, the per-session results (segments, speed
-    profiles, decision tables, histograms: they grow with trials, not frames) and about one
-    session's frames per process, flat in the number of sessions
-    (``benchmarks/bench_memory_study.py``).
+    profiles, decision tables, histograms) and about one session's frames per process:
+    about 5 MB more per session, mostly the HHI segments' speed profiles, where holding the
+    frames cost about 28 MB a session (``benchmarks/bench_memory_study.py``).
 
     Parameters
     ----------
