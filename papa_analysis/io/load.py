@@ -82,12 +82,15 @@ def load_dataset(
     columns: ColumnSelection = None,
     fast: bool = False,
     silence: Collection[str] = (),
+    frames: bool = True,
 ) -> Dataset:
     """Load a dataset folder, validating it on the way.
 
     Memory: the loaded tables, plus one frames file's raw rows while it is converted (CSV
-    is read as text, a few times the typed size). Select ``sessions`` and ``columns``, or
-    use :func:`iter_sessions`, to hold less.
+    is read as text, a few times the typed size). The frames dominate (about 50 bytes a
+    row: 13 MB for a session of the default study, 400 MB for its 30 sessions); select
+    ``sessions`` and ``columns``, use :func:`iter_sessions`, or pass ``frames=False`` to
+    hold less.
 
     Parameters
     ----------
@@ -103,6 +106,10 @@ def load_dataset(
         Skip the SHA-256 check of each file.
     silence : collection of str
         Plausibility warnings not to emit, by check name.
+    frames : bool, default True
+        ``False``: check every frames file as usual (one at a time) but keep none; the
+        returned frames table has its columns and no rows. For a caller that then reads one
+        session at a time (``sessions=[...]``), as the report does.
 
     Returns
     -------
@@ -131,7 +138,7 @@ def load_dataset(
     wanted = None if sessions is None else _session_list(sessions)
     _check_columns_arg(columns)
     scan = scan_dataset(
-        path, sessions=wanted, columns=columns, fast=fast, silence=silence, keep_frames=True
+        path, sessions=wanted, columns=columns, fast=fast, silence=silence, keep_frames=frames
     )
     _raise_or_warn(str(path), scan.problems)
     tables = scan.tables
@@ -140,7 +147,7 @@ def load_dataset(
         sessions=tables["sessions"],
         blocks=tables["blocks"],
         trials=tables["trials"],
-        frames=tables["frames"],
+        frames=tables["frames"] if frames else _empty_frames(),
         questionnaire=tables.get("questionnaire"),
         meta=scan.meta,
     )
@@ -168,6 +175,101 @@ def iter_sessions(path: str | Path, *, columns: ColumnSelection = None) -> Itera
         load_dataset(folder, sessions=[str(session)], columns=columns)
         for session in sessions["session_id"]
     )
+
+
+def read_small_tables(path: str | Path) -> Dataset:
+    """Every table but frames, typed, and the metadata, with no check beyond reading.
+
+    The frames table has its columns and no rows. For a caller that checks the folder at
+    the same time, with :func:`load_dataset` (``frames=False``) or :func:`validate_dataset`,
+    and must not trust the tables before that check passes, as the report does.
+
+    Raises
+    ------
+    DatasetError
+        When the descriptor or a table cannot be read at all.
+
+    Examples
+    --------
+    >>> small = read_small_tables("tests/data/example-dataset")
+    >>> len(small.sessions), len(small.frames)
+    (2, 0)
+    """
+    folder = _folder(path)
+    descriptor, problems = read_descriptor(folder)
+    if descriptor is None:
+        raise DatasetError(str(folder), problems)
+    tables: dict[str, pd.DataFrame] = {}
+    for name in TABLES:
+        if name == "frames" or name not in descriptor.resources:
+            continue
+        table, _, found = _read_resource(folder, descriptor, name, None, None, fast=True)
+        problems += found
+        if table is not None:
+            tables[name] = table
+    missing = [n for n in ("participants", "sessions", "blocks", "trials") if n not in tables]
+    if missing or any(p.severity == "error" for p in problems):
+        raise DatasetError(str(folder), problems)
+    return Dataset(
+        participants=tables["participants"],
+        sessions=tables["sessions"],
+        blocks=tables["blocks"],
+        trials=tables["trials"],
+        frames=_empty_frames(),
+        questionnaire=tables.get("questionnaire"),
+        meta=descriptor.meta,
+    )
+
+
+def read_session_frames(path: str | Path, session_id: str, *, fast: bool = False) -> pd.DataFrame:
+    """One session's frames, typed as :func:`load_dataset` types them, read alone.
+
+    Only the session's own files are read and checked (their recorded rows, size and hash,
+    and the column types); the checks against the other tables are
+    :func:`load_dataset`'s. For a caller that validated the dataset once
+    (``load_dataset(path, frames=False)``) and then reads it one session at a time.
+
+    Parameters
+    ----------
+    path : str or Path
+        The dataset folder.
+    session_id : str
+        The session.
+    fast : bool
+        Skip the SHA-256 of the file.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The session's frames (no rows when it has none).
+
+    Raises
+    ------
+    DatasetError
+        When the descriptor or the session's file has an error.
+
+    Examples
+    --------
+    >>> len(read_session_frames("tests/data/example-dataset", "S01")) > 0
+    True
+    """
+    folder = _folder(path)
+    descriptor, problems = read_descriptor(folder)
+    if descriptor is None:
+        raise DatasetError(str(folder), problems)
+    _raise_or_warn(str(folder), problems)
+    resource = descriptor.resources["frames"]
+    parts = []
+    for rel in resource.paths:
+        if resource.session_of(rel) not in (session_id, None):
+            continue
+        part, found = _read_file(folder, resource, rel, [str(session_id)], None, fast)
+        _raise_or_warn(str(folder), found)
+        if part is not None:
+            parts.append(part)
+    if not parts:
+        return _empty_frames()
+    return parts[0] if len(parts) == 1 else _concat(parts)
 
 
 def validate_tables(dataset: Dataset) -> list[Problem]:
@@ -376,6 +478,10 @@ def median_rate_hz(frames: pd.DataFrame) -> float:
     dt = sample_intervals(frames)
     positive = dt[dt > 0]
     return float(1 / np.median(positive)) if positive.size else float("nan")
+
+
+def _empty_frames() -> pd.DataFrame:
+    return pd.DataFrame({c: pd.Series(dtype=object) for c in table_schema("frames").field_names})
 
 
 def _no_frames() -> pd.DataFrame:

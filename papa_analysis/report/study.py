@@ -9,7 +9,9 @@ from typing import Any
 
 from papa_analysis import __version__
 from papa_analysis.inputs import RandomState, check_integer, check_random_state, is_integer
-from papa_analysis.io import load_dataset, save_dataset
+from papa_analysis.io import load_dataset
+from papa_analysis.io.load import read_small_tables
+from papa_analysis.io.problems import DatasetError
 from papa_analysis.report.runner import Context, ReportResult, Stage, build_report
 from papa_analysis.report.sections import decisions, hai, model, movement, passes, published
 
@@ -34,6 +36,13 @@ def report_dataset(
     progress: bool = False,
 ) -> ReportResult:
     """Load the dataset folder ``data`` and write its report.
+
+    Memory: every file is checked on loading, one frames file at a time, and no frame is
+    kept; the stages' per-session work reads one session's frames at a time (one per
+    worker), so the peak is the small tables, the per-session results (segments, speed
+    profiles, decision tables, histograms) and about one session's frames per process:
+    about 5 MB more per session, mostly the HHI segments' speed profiles, where holding the
+    frames cost about 28 MB a session (``benchmarks/bench_memory_study.py``).
 
     Parameters
     ----------
@@ -61,7 +70,14 @@ def report_dataset(
     -------
     ReportResult
     """
-    dataset = load_dataset(data)
+    # The stages' per-session work reads each session's frames from the folder when it
+    # needs them; meanwhile every file is checked here, one frames file at a time (no frame
+    # is kept), and a problem stops the report before any stage runs.
+    try:
+        dataset = read_small_tables(data)
+    except DatasetError:
+        load_dataset(data, frames=False)  # raises with every problem of the folder
+        raise
     target = Path(out) if out is not None else Path("reports") / dataset.meta.name
     ctx = Context(
         random_state=report_seed(random_state),
@@ -69,7 +85,15 @@ def report_dataset(
         executor=executor,
         options={"data": str(data)},
     )
-    return build_report(dataset, target, STAGES, context=ctx, dataset_path=data, progress=progress)
+    return build_report(
+        dataset,
+        target,
+        STAGES,
+        context=ctx,
+        dataset_path=data,
+        progress=progress,
+        check=lambda: load_dataset(data, frames=False),
+    )
 
 
 def report_seed(random_state: RandomState) -> int:
@@ -102,7 +126,7 @@ def ensure_default_study(
     simulator invalidates it. ``jobs`` is as in :func:`papa_analysis.simulate.simulate_study`.
     Returns True when it simulated.
     """
-    from papa_analysis.simulate import simulate_study  # the report itself never needs it
+    from papa_analysis.simulate import save_simulated_study  # the report never needs it
 
     target = Path(path)
     stamp = target.with_name(target.name + ".stamp.json")
@@ -114,10 +138,15 @@ def ensure_default_study(
                 return False
         except json.JSONDecodeError:
             pass  # a damaged stamp only means simulating again
-    dataset = simulate_study(
-        random_state=seed, jobs=jobs, executor=executor, progress=True, name="default-study"
+    save_simulated_study(
+        target,
+        random_state=seed,
+        jobs=jobs,
+        executor=executor,
+        progress=True,
+        name="default-study",
+        overwrite=True,
     )
-    save_dataset(dataset, target, overwrite=True, validate=False)
     stamp.write_text(json.dumps(wanted, indent=2) + "\n")
     return True
 
