@@ -34,16 +34,28 @@ def _with_unusable_sessions(path):
 
 def test_every_session_left_out_is_named_in_the_warnings_section(small_study, tmp_path):
     dataset = _with_unusable_sessions(small_study)
-    stages = [s for s in STAGES if s.key in {"division", "trajectories"}]
+    stages = [
+        s
+        for s in STAGES
+        if s.key in {"division", "trajectories", "trees", "movement", "model-validation", "passes"}
+    ]
     result = build_report(dataset, tmp_path / "r", stages, progress=False)
     left_out = result.warnings[result.warnings["category"] == "LeftOutWarning"]
-    said = dict(zip(left_out["message"], left_out["stage"], strict=True))
+    said = set(zip(left_out["message"], left_out["stage"], strict=True))
+    hhi02 = "1 session(s) left out (no experimental block): hhi02"
     assert said == {
-        "division of labour: 1 session(s) left out (no experimental block): hhi02": "division",
-        "division of labour: 1 pair(s) left out (no value (NaN)): dec01": "division",
-        "signatures: 1 session(s) left out (no experimental block): hhi02": "trajectories",
-        "signatures: 2 unit(s) left out (no sample counted): "
-        "hhi03/hhi03-p2 block 1, hhi03/hhi03-p1 block 2": "trajectories",
+        (f"division of labour: {hhi02}", "division"),
+        ("division of labour: 1 pair(s) left out (no value (NaN)): dec01", "division"),
+        (f"signatures: {hhi02}", "trajectories"),
+        (
+            "signatures: 2 unit(s) left out (no sample counted): "
+            "hhi03/hhi03-p2 block 1, hhi03/hhi03-p1 block 2",
+            "trajectories",
+        ),
+        (f"pass_location_clusters: {hhi02}", "passes"),
+        (f"mean_pass_location: {hhi02}", "passes"),
+        (f"decision table: {hhi02}", "trees"),
+        (f"decision table: {hhi02}", "model-validation"),
     }
     # one actor never tracked no longer costs the whole EMD analysis
     assert "not computed" not in set(result.warnings["category"])

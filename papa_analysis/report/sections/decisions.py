@@ -7,6 +7,7 @@ import warnings
 
 import pandas as pd
 
+from papa_analysis.coverage import no_block, sessions_without_phase, warn_left_out
 from papa_analysis.decisions import decision_tree_analysis, model_prediction, tree_figure
 from papa_analysis.decisions.analysis import paper_tree
 from papa_analysis.decisions.datasets import decision_table
@@ -38,11 +39,19 @@ def paper_pattern_kept(decision: str, attributes: set[str]) -> tuple[bool, str]:
     return kept, "same when the tree keeps " + " and ".join(name for name, _ in groups)
 
 
-def _session_tables(one: Dataset, ctx: Context) -> dict[str, pd.DataFrame]:
-    """One HHI session's pick-up and pass decision tables."""
-    return {d: decision_table(one, d, conditions=("HHI",)) for d in ("pickup", "pass")}
+def _session_tables(one: Dataset, ctx: Context) -> dict[str, pd.DataFrame] | None:
+    """One HHI session's pick-up and pass decision tables (None without an experimental
+    block: the whole-study table leaves that session out, and says so)."""
+    if sessions_without_phase(one.blocks, TABLE_PHASES):
+        return None
+    return {
+        d: decision_table(one, d, conditions=("HHI",), phases=TABLE_PHASES)
+        for d in ("pickup", "pass")
+    }
 
 
+#: The blocks decisions are analysed in (the paper's experimental blocks).
+TABLE_PHASES = ("experimental",)
 #: The HHI decision tables, built one session at a time (the hand positions at each
 #: disc's appearance come from the frames).
 DECISION_TABLES = SessionWork("decision-tables", _session_tables, conditions=("HHI",))
@@ -52,7 +61,13 @@ def hhi_table(dataset: Dataset, ctx: Context, decision: str) -> pd.DataFrame:
     """The HHI decision table of ``decision``, as ``decision_table`` builds it whole."""
     if not sessions_of(dataset, "HHI"):
         raise NotIdentifiableError("the dataset has no HHI sessions")
-    return join_tables([t[decision] for t in by_session(ctx.session_results(DECISION_TABLES))])
+    parts = ctx.session_results(DECISION_TABLES)
+    unusable = sorted(sid for sid, tables in parts if tables is None)
+    warn_left_out("decision table", "session", unusable, no_block(TABLE_PHASES))
+    usable = [tables[decision] for tables in by_session(parts) if tables is not None]
+    if not usable:
+        raise NotIdentifiableError("no HHI session has an experimental block")
+    return join_tables(usable)
 
 
 def build_trees(dataset: Dataset, ctx: Context, section: Section, decision: str) -> None:

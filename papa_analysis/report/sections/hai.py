@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 from scipy import stats
 
+from papa_analysis.coverage import no_block, sessions_without_phase, warn_left_out
 from papa_analysis.errors import NotIdentifiableError
 from papa_analysis.heatmaps import (
     Signatures,
@@ -240,13 +241,21 @@ def build_passes(dataset: Dataset, ctx: Context, section: Section) -> None:
     )
 
 
+#: The blocks signatures are taken of (the paper compares the experimental blocks).
+SIGNATURE_PHASES = ("experimental",)
+
+
 def _session_trajectories(one: Dataset, ctx: Context) -> dict[str, Any]:
-    """One session's Figure 8 histogram and frame rows, and its pair and actor signatures."""
+    """One session's Figure 8 histogram and frame rows, and its pair and actor signatures
+    (None for a session without an experimental block, which the EMDs leave out)."""
+    usable = not sessions_without_phase(one.blocks, SIGNATURE_PHASES)
     return {
         "heatmap": trajectory_histogram(one.frames, bins="figure8", geometry=one.geometry),
         "rows": len(one.frames),
-        "pair": dataset_signatures(one, level="pair"),
-        "actor": dataset_signatures(one, level="actor"),
+        **{
+            level: dataset_signatures(one, level=level, phases=SIGNATURE_PHASES) if usable else None
+            for level in ("pair", "actor")
+        },
     }
 
 
@@ -285,8 +294,13 @@ def build_trajectories(dataset: Dataset, ctx: Context, section: Section) -> None
         ),
         Table("heatmap_panels", panels, "Sessions and frame rows behind each heat map."),
     )
+    unusable = sorted(sid for sid, p in parts if p["pair"] is None)
+    warn_left_out("signatures", "session", unusable, no_block(SIGNATURE_PHASES))
+    usable = [p for p in by_session(parts) if p["pair"] is not None]
+    if not usable:
+        raise NotIdentifiableError("no session has an experimental block to take signatures of")
     pair_sig, actor_sig = (
-        _joined_signatures([p[level] for p in by_session(parts)]).without_empty()
+        _joined_signatures([p[level] for p in usable]).without_empty()
         for level in ("pair", "actor")
     )
     engine = {"jobs": ctx.jobs, "executor": ctx.executor, "progress": False}
