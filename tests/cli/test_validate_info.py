@@ -17,13 +17,13 @@ def test_validate_valid_dataset(capsys):
 
 
 def test_validate_prints_every_problem_and_exits_1(example_copy, capsys):
-    sessions = example_copy / "sessions.csv"
-    sessions.write_text(sessions.read_text().replace("HAI-informed", "HAI"))
+    participants = example_copy / "participants.csv"
+    participants.write_text(participants.read_text().replace("P02,human", "P02,humn"))
     trials = example_copy / "trials.csv"
     trials.write_text(trials.read_text().replace(",M,", ",P,"))
     assert main(["validate", str(example_copy)]) == 1
     out = capsys.readouterr().out
-    assert "sessions.csv [sessions] column 'condition', row 2: value 'HAI'" in out
+    assert "participants.csv [participants] column 'kind', row 2: value 'humn'" in out
     assert "trials.csv [trials] column 'color'" in out
     assert "INVALID (2 error(s)" in out
 
