@@ -43,7 +43,7 @@ browser: ## install chromium and chromium-driver with apt-get when missing (the 
 	fi
 
 test: $(STAMP) browser ## run every test (unit, reference values, notebooks, browser) on 2 cores
-	$(BIN)/python -m pytest -n $(JOBS) -q -rs
+	$(BIN)/python -m pytest -n $(JOBS) --dist worksteal -q -rs
 
 lint: $(STAMP) ## ruff format check and lint
 	$(BIN)/ruff format --check .

@@ -36,7 +36,7 @@
 # hold. Step 2 therefore makes a stand-in for your lab's logs: four simulated pairs with two
 # blocks of 60 trials, written in the logger's format. With your own logs, skip that cell
 # and point `MY_LOGS` at your files. The bootstrap and the recovery check use few
-# replicates (`N_BOOT = 50`, `N_REPLICATES = 8`). Use about 1000 and 100 for publication,
+# replicates (`N_BOOT = 50`, `N_REPLICATES = 5`). Use about 1000 and 100 for publication,
 # with `jobs=None` to use every core.
 
 # %%
@@ -64,7 +64,7 @@ from papa_analysis.simulate import Protocol, StudyConfig, simulate_study
 REPO = Path.cwd() if (Path.cwd() / "examples").is_dir() else Path.cwd().parent
 SEED = 5
 N_BOOT = 50
-N_REPLICATES = 8
+N_REPLICATES = 5
 
 # %% [markdown]
 # ## 1. Import Unity logs with a mapping
