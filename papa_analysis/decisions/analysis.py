@@ -27,7 +27,7 @@ from papa_analysis.decisions.datasets import (
 from papa_analysis.decisions.elimination import eliminate_attributes
 from papa_analysis.errors import InputError
 from papa_analysis.inputs import RandomState, require_instance
-from papa_analysis.model.sequences import PICKUP, decision_kind
+from papa_analysis.model.sequences import PASS, PICKUP, decision_kind
 from papa_analysis.paper_results import finding, value
 
 
@@ -52,6 +52,11 @@ def paper_tree(decision: str) -> dict[str, Any]:
 
 #: Class labels of the pass tree.
 PASS_LABELS: tuple[str, str] = ("no_pass", "pass")
+#: The tree's class name of each choice of each decision (a pass's as in the Weka goldens).
+CLASS_NAMES: dict[str, dict[object, str]] = {
+    PICKUP.name: {choice: str(choice) for choice in PICKUP.choices},
+    PASS.name: {True: PASS_LABELS[1], False: PASS_LABELS[0]},
+}
 
 
 @dataclass(frozen=True)
@@ -232,10 +237,7 @@ def _rows(table: pd.DataFrame, decision: str, chosen: list[str]) -> tuple[pd.Dat
         raise InputError(f"data: the {decision} table lacks its label column {kind.label!r}")
     keep = table[kind.label].notna().to_numpy()
     labels = table.loc[keep, kind.label]
-    if kind is PICKUP:
-        y = labels.astype(str).to_numpy()
-    else:
-        y = np.where(labels.astype(bool), PASS_LABELS[1], PASS_LABELS[0])
+    y = labels.astype(object).map(CLASS_NAMES[kind.name]).to_numpy(dtype=object)
     if not keep.any():
         raise InputError(f"data: no {decision} decision has a label")
     return table.loc[keep, chosen].reset_index(drop=True), y
