@@ -18,6 +18,7 @@ from typing import Any, Literal
 import numpy as np
 import pandas as pd
 
+from papa_analysis.coverage import warn_left_out
 from papa_analysis.decisions.datasets import (
     PASS_ATTRIBUTES,
     PICKUP_ATTRIBUTES,
@@ -236,10 +237,19 @@ def _rows(table: pd.DataFrame, decision: str, chosen: list[str]) -> tuple[pd.Dat
     if kind.label not in table.columns:
         raise InputError(f"data: the {decision} table lacks its label column {kind.label!r}")
     keep = table[kind.label].notna().to_numpy()
-    labels = table.loc[keep, kind.label]
-    y = labels.astype(object).map(CLASS_NAMES[kind.name]).to_numpy(dtype=object)
     if not keep.any():
         raise InputError(f"data: no {decision} decision has a label")
+    if "session_id" in table.columns:
+        labelled = pd.Series(keep).groupby(table["session_id"].astype(str).to_numpy()).any()
+        warn_left_out(
+            f"{decision} tree",
+            "session",
+            labelled.index[~labelled.to_numpy()],
+            f"no {decision} decision was made",
+            stacklevel=4,
+        )
+    labels = table.loc[keep, kind.label]
+    y = labels.astype(object).map(CLASS_NAMES[kind.name]).to_numpy(dtype=object)
     return table.loc[keep, chosen].reset_index(drop=True), y
 
 

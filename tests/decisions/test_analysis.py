@@ -15,7 +15,7 @@ from papa_analysis.decisions.analysis import (
     paper_tree,
 )
 from papa_analysis.decisions.datasets import candidate_attributes, pass_decisions, pickup_decisions
-from papa_analysis.errors import InputError
+from papa_analysis.errors import InputError, LeftOutWarning
 from papa_analysis.simulate import Protocol, StudyConfig, simulate_study
 
 _BODY = {"height_A", "height_B", "arm_length_A", "arm_length_B", "waist_height_A", "waist_height_B"}
@@ -139,3 +139,12 @@ def test_bad_inputs():
     # paper, section 2.2.1: N = 2998 decisions each; 86 % (pick-up) and 79 % (pass) in CV
     assert [paper_tree(d)["accuracy"] for d in ("pickup", "pass")] == [0.86, 0.79]
     assert {paper_tree(d)["n"] for d in ("pickup", "pass")} == {2998}
+
+
+def test_a_session_without_any_decision_is_named_as_left_out():
+    table = pickup_decisions(_study())
+    first = table["session_id"] == table["session_id"].iloc[0]
+    table.loc[first, "pickup_side"] = pd.NA
+    with pytest.warns(LeftOutWarning, match=r"pickup tree: 1 session\(s\) left out .*no pickup"):
+        result = decision_tree_analysis(table, "pickup")
+    assert result.n == int((~first).sum())
