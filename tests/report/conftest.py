@@ -5,6 +5,7 @@ from __future__ import annotations
 import pytest
 
 from papa_analysis.io import save_dataset
+from papa_analysis.report import report_dataset
 from papa_analysis.simulate import Protocol, StudyConfig, simulate_study
 
 
@@ -21,3 +22,10 @@ def small_study(tmp_path_factory):
         name="small-study",
     )
     return save_dataset(ds, tmp_path_factory.mktemp("data") / "small-study")
+
+
+@pytest.fixture(scope="session")
+def small_report(small_study, tmp_path_factory):
+    """The small study's report, seed 1, one process: read by the section and browser tests."""
+    out = tmp_path_factory.mktemp("report") / "report"
+    return report_dataset(small_study, out, random_state=1, jobs=1, progress=False)

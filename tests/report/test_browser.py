@@ -16,7 +16,6 @@ from papa_analysis.report.browser import (
     headless_chromium,
     print_pdf,
 )
-from papa_analysis.report.study import report_dataset
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -27,11 +26,8 @@ except BrowserUnavailableError as exc:
 
 
 @pytest.fixture(scope="module")
-def report(small_study, tmp_path_factory):
-    out = tmp_path_factory.mktemp("browser") / "report"
-    return (
-        report_dataset(small_study, out, random_state=1, jobs=1, progress=False).out / "index.html"
-    )
+def report(small_report):
+    return small_report.out / "index.html"
 
 
 PAGE_STATE = """

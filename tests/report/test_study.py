@@ -14,9 +14,8 @@ from papa_analysis.simulate import Protocol, StudyConfig, save_simulated_study
 
 
 @pytest.fixture(scope="module")
-def one_process_report(small_study, tmp_path_factory):
-    out = tmp_path_factory.mktemp("report") / "report"
-    return report_dataset(small_study, out, random_state=1, jobs=1, progress=False)
+def one_process_report(small_report):
+    return small_report
 
 
 def test_every_section_is_present(one_process_report):
