@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from papa_analysis.io import save_dataset
-from papa_analysis.report import report_dataset
+from papa_analysis.report.study import report_dataset
 from papa_analysis.simulate import Protocol, StudyConfig, simulate_study
 
 
