@@ -28,6 +28,8 @@ TABLES: tuple[str, ...] = (
 #: The conditions the study's own analyses compare (sessions.condition may hold any label;
 #: the comparisons of the paper's design leave sessions of other labels out, and say so).
 STUDY_CONDITIONS: tuple[str, ...] = ("HHI", "HAI-deception", "HAI-informed")
+#: The block phases the study's analyses use (the paper analyses no practice block).
+STUDY_PHASES: tuple[str, ...] = ("experimental",)
 #: Tables a dataset may omit.
 OPTIONAL_TABLES: frozenset[str] = frozenset({"questionnaire"})
 

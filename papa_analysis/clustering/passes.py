@@ -26,6 +26,7 @@ from papa_analysis.errors import InputError, NotIdentifiableError
 from papa_analysis.geometry import SIDES, TaskGeometry
 from papa_analysis.inputs import RandomState, is_integer, require_columns
 from papa_analysis.parallel import parallel_map, spawn_seeds
+from papa_analysis.schema import STUDY_PHASES
 
 _TRIAL_COLUMNS = ("session_id", "block", "trial", "passed", "pickup_side", "release_x", "release_y")
 
@@ -357,10 +358,9 @@ def _passes(trials: pd.DataFrame, blocks: pd.DataFrame | None, where: str) -> pd
                 f"{where}: trials has (session_id, block) not in blocks: "
                 f"{list(bad.itertuples(index=False, name=None))}"
             )
-        phases = ["experimental"]
-        missing = sessions_without_phase(blocks, phases, among=trials["session_id"].unique())
-        warn_left_out(where, "session", missing, no_block(phases), stacklevel=4)
-        passed &= keyed["phase"].isin(phases).to_numpy()
+        missing = sessions_without_phase(blocks, STUDY_PHASES, among=trials["session_id"].unique())
+        warn_left_out(where, "session", missing, no_block(STUDY_PHASES), stacklevel=4)
+        passed &= keyed["phase"].isin(STUDY_PHASES).to_numpy()
     rows = trials.loc[passed]
     side = rows["pickup_side"]
     x = pd.to_numeric(rows["release_x"], errors="coerce").to_numpy(dtype=float)

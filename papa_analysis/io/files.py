@@ -58,7 +58,7 @@ def write_atomically(path: str | Path, write: Callable[[Path], None]) -> Path:
     partial = Path(name)
     try:
         write(partial)
-        os.chmod(partial, 0o666 & ~_umask())  # mkstemp makes it private (0o600)
+        os.chmod(partial, new_mode(0o666))  # mkstemp makes it private (0o600)
         os.replace(partial, path)
     finally:
         partial.unlink(missing_ok=True)
@@ -91,7 +91,16 @@ def write_csv(table: pd.DataFrame, path: str | Path) -> Path:
     return write_atomically(path, lambda p: table.to_csv(p, index=False))
 
 
-def _umask() -> int:
-    current = os.umask(0)
-    os.umask(current)
-    return current
+def new_mode(requested: int) -> int:
+    """The mode a new file (``0o666``) or folder (``0o777``) gets: less this process's umask.
+
+    Temporary files and folders are created private; a finished output is given this mode.
+
+    Examples
+    --------
+    >>> new_mode(0o666) & ~0o666
+    0
+    """
+    umask = os.umask(0)
+    os.umask(umask)
+    return requested & ~umask

@@ -27,6 +27,7 @@ import pyarrow.parquet as pq
 
 from papa_analysis.errors import InputError
 from papa_analysis.io.dataset import Dataset, DatasetMeta
+from papa_analysis.io.files import new_mode
 from papa_analysis.io.integrity import FileRecord
 from papa_analysis.io.load import typed_tables
 from papa_analysis.io.package import DESCRIPTOR, Resource, descriptor_json
@@ -187,7 +188,7 @@ class DatasetWriter:
         )
         self._tmp = tmp
         # mkdtemp makes the folder private (0o700); the dataset gets a new folder's usual mode
-        tmp.chmod(_new_folder_mode())
+        tmp.chmod(new_mode(0o777))
         (tmp / "frames").mkdir()
         # Parquet encoding releases the GIL: a session is written while the caller prepares
         # the next, and no more than two wait in memory.
@@ -398,13 +399,6 @@ def _swap_in(new: Path, target: Path) -> None:
 def _rename(src: Path, dst: Path) -> None:
     """One rename, on its own so that tests can interrupt a save at each step."""
     os.rename(src, dst)
-
-
-def _new_folder_mode() -> int:
-    """The mode ``mkdir`` gives a new folder: 0o777 less this process's umask."""
-    umask = os.umask(0)
-    os.umask(umask)
-    return 0o777 & ~umask
 
 
 def _schema_order(df: pd.DataFrame, name: str) -> pd.DataFrame:

@@ -227,16 +227,17 @@ def segment_profiles(
 def _warn_units_without_profile(table: pd.DataFrame) -> None:
     """Warn of each participant (or session side) none of whose segments has a profile."""
     named = "participant_id" in table and table["participant_id"].notna().all()
-    who = ["session_id", "participant_id" if named else "side"]
-    noted = (table["note"] != "").groupby([table[c].astype(str) for c in who]).all()
-    gone = noted[noted].index
+    who = "participant_id" if named else "side"
+    unit = table["session_id"].astype(str) + "/" + table[who].astype(str)
+    noted = table["note"] != ""
+    gone = noted.groupby(unit).all()
+    gone = gone.index[gone.to_numpy()]
     if len(gone):
-        first = table.set_index(who).loc[gone[0], "note"]
-        example = first.iloc[0] if isinstance(first, pd.Series) else first
+        example = table.loc[unit.isin(gone), "note"].iloc[0]
         warn_left_out(
             "speed profiles",
-            who[1].removesuffix("_id"),
-            ["/".join(map(str, key)) for key in gone],
+            who.removesuffix("_id"),
+            gone,
             f"no segment with a profile, e.g. {example!r}",
             stacklevel=4,
         )

@@ -18,7 +18,7 @@ import pandas as pd
 from papa_analysis.coverage import no_block, sessions_without_phase, warn_left_out
 from papa_analysis.errors import InputError, PapaError
 from papa_analysis.inputs import require_columns, require_frame
-from papa_analysis.schema import STUDY_CONDITIONS
+from papa_analysis.schema import STUDY_CONDITIONS, STUDY_PHASES
 from papa_analysis.stats.anova import anova, tukey
 from papa_analysis.stats.bayes import bayes_anova
 from papa_analysis.stats.describe import describe_groups
@@ -319,9 +319,8 @@ def _sessions_without_blocks(
     sessions: pd.DataFrame, blocks: pd.DataFrame, measure: str
 ) -> list[str]:
     """The note (and warning) naming the sessions that have no experimental block."""
-    phases = ["experimental"]
-    missing = sessions_without_phase(blocks, phases, among=sessions["session_id"])
-    message = warn_left_out(measure, "session", missing, no_block(phases), stacklevel=4)
+    missing = sessions_without_phase(blocks, STUDY_PHASES, among=sessions["session_id"])
+    message = warn_left_out(measure, "session", missing, no_block(STUDY_PHASES), stacklevel=4)
     return [] if message is None else [message]
 
 

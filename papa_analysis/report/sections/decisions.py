@@ -19,6 +19,7 @@ from papa_analysis.paper_results import finding
 from papa_analysis.report.document import Code, Comparison, Figure, Section, Table, Text
 from papa_analysis.report.runner import Context, SessionWork, Stage
 from papa_analysis.report.sections._common import by_session, join_tables, sessions_of, verdict
+from papa_analysis.schema import STUDY_PHASES
 
 #: What the paper's final tree of each decision holds: for every group, the final tree must
 #: keep at least one attribute whose name contains one of the group's stems (body size:
@@ -42,16 +43,14 @@ def paper_pattern_kept(decision: str, attributes: set[str]) -> tuple[bool, str]:
 def _session_tables(one: Dataset, ctx: Context) -> dict[str, pd.DataFrame] | None:
     """One HHI session's pick-up and pass decision tables (None without an experimental
     block: the whole-study table leaves that session out, and says so)."""
-    if sessions_without_phase(one.blocks, TABLE_PHASES):
+    if sessions_without_phase(one.blocks, STUDY_PHASES):
         return None
     return {
-        d: decision_table(one, d, conditions=("HHI",), phases=TABLE_PHASES)
+        d: decision_table(one, d, conditions=("HHI",), phases=STUDY_PHASES)
         for d in ("pickup", "pass")
     }
 
 
-#: The blocks decisions are analysed in (the paper's experimental blocks).
-TABLE_PHASES = ("experimental",)
 #: The HHI decision tables, built one session at a time (the hand positions at each
 #: disc's appearance come from the frames).
 DECISION_TABLES = SessionWork("decision-tables", _session_tables, conditions=("HHI",))
@@ -63,7 +62,7 @@ def hhi_table(dataset: Dataset, ctx: Context, decision: str) -> pd.DataFrame:
         raise NotIdentifiableError("the dataset has no HHI sessions")
     parts = ctx.session_results(DECISION_TABLES)
     unusable = sorted(sid for sid, tables in parts if tables is None)
-    warn_left_out("decision table", "session", unusable, no_block(TABLE_PHASES))
+    warn_left_out("decision table", "session", unusable, no_block(STUDY_PHASES))
     usable = [tables[decision] for tables in by_session(parts) if tables is not None]
     if not usable:
         raise NotIdentifiableError("no HHI session has an experimental block")

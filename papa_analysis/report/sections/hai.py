@@ -39,7 +39,7 @@ from papa_analysis.report.sections._common import (
     sessions_of,
     verdict,
 )
-from papa_analysis.schema import STUDY_CONDITIONS
+from papa_analysis.schema import STUDY_CONDITIONS, STUDY_PHASES
 from papa_analysis.stats import division_of_labour, emd_comparisons, pass_percentages
 from papa_analysis.stats.measures import GroupComparison
 
@@ -241,19 +241,15 @@ def build_passes(dataset: Dataset, ctx: Context, section: Section) -> None:
     )
 
 
-#: The blocks signatures are taken of (the paper compares the experimental blocks).
-SIGNATURE_PHASES = ("experimental",)
-
-
 def _session_trajectories(one: Dataset, ctx: Context) -> dict[str, Any]:
     """One session's Figure 8 histogram and frame rows, and its pair and actor signatures
     (None for a session without an experimental block, which the EMDs leave out)."""
-    usable = not sessions_without_phase(one.blocks, SIGNATURE_PHASES)
+    usable = not sessions_without_phase(one.blocks, STUDY_PHASES)
     return {
         "heatmap": trajectory_histogram(one.frames, bins="figure8", geometry=one.geometry),
         "rows": len(one.frames),
         **{
-            level: dataset_signatures(one, level=level, phases=SIGNATURE_PHASES) if usable else None
+            level: dataset_signatures(one, level=level, phases=STUDY_PHASES) if usable else None
             for level in ("pair", "actor")
         },
     }
@@ -295,7 +291,7 @@ def build_trajectories(dataset: Dataset, ctx: Context, section: Section) -> None
         Table("heatmap_panels", panels, "Sessions and frame rows behind each heat map."),
     )
     unusable = sorted(sid for sid, p in parts if p["pair"] is None)
-    warn_left_out("signatures", "session", unusable, no_block(SIGNATURE_PHASES))
+    warn_left_out("signatures", "session", unusable, no_block(STUDY_PHASES))
     usable = [p for p in by_session(parts) if p["pair"] is not None]
     if not usable:
         raise NotIdentifiableError("no session has an experimental block to take signatures of")
