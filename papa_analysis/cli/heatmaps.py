@@ -42,11 +42,14 @@ def run(args: argparse.Namespace) -> int:
     """Write the figure and tables into ``--out``; 0 unless an error occurs."""
     from pathlib import Path
 
-    from papa_analysis.errors import NotIdentifiableError
+    from papa_analysis.errors import InputError, NotIdentifiableError
     from papa_analysis.io import load_dataset
 
     out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"--out {out}: cannot make the output folder: {exc.strerror}") from None
     dataset = load_dataset(args.path)
     panels = _heatmaps(dataset, out, args.by, args.bins)
     print(f"{panels} heat map(s) -> {out / 'heatmaps.png'}, counts -> {out / 'heatmap_cells.csv'}")

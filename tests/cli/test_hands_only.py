@@ -102,3 +102,14 @@ def test_a_failed_table_write_leaves_the_old_file_whole(tmp_path, monkeypatch):
         write_csv(pd.DataFrame({"a": [3, 4, 5]}), path)
     assert path.read_text() == before
     assert [p.name for p in tmp_path.iterdir()] == ["t.csv"]  # no partial file left
+
+
+def test_an_output_path_that_cannot_be_used_is_a_clear_error(tmp_path, capsys):
+    taken = tmp_path / "taken"
+    taken.write_text("a file, not a folder")
+    assert main(["heatmaps", str(EXAMPLE), "--out", str(taken)]) == 1
+    err = capsys.readouterr().err
+    assert f"--out {taken}: cannot make the output folder" in err
+    missing = tmp_path / "no-such-folder" / "m.csv"
+    assert main(["movements", str(EXAMPLE), "--out", str(missing)]) == 1
+    assert f"{missing}: its folder {missing.parent} does not exist" in capsys.readouterr().err
