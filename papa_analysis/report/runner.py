@@ -17,13 +17,14 @@ workers.
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import multiprocessing
 import platform
 import time
 import warnings
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -289,8 +290,7 @@ def _run_stage(
     """Build one section (or one part of it); its warnings, and its time in seconds."""
     section = Section(stage.key, stage.title, stage.paper_ref)
     start = time.perf_counter()
-    with warnings.catch_warnings(record=True) as recorded:
-        warnings.simplefilter("always")
+    with _recording() as recorded:
         try:
             if part is _WHOLE:
                 stage.build(dataset, ctx, section)
@@ -301,6 +301,20 @@ def _run_stage(
         # drawn here, in the stage's worker: side by side, and no figure is sent back
         section.blocks = [drawn(b) if isinstance(b, Figure) else b for b in section.blocks]
     return section, _recorded(stage.key, recorded), time.perf_counter() - start
+
+
+@contextlib.contextmanager
+def _recording() -> Iterator[list[warnings.WarningMessage]]:
+    """Record every warning the work raises, each time it is raised.
+
+    ResourceWarning is left out: it is the garbage collector finding a socket or file some
+    earlier code left open (Python hides it by default), not a remark on the data, and which
+    stage happens to be running when it fires is chance.
+    """
+    with warnings.catch_warnings(record=True) as recorded:
+        warnings.simplefilter("always")
+        warnings.simplefilter("ignore", ResourceWarning)
+        yield recorded
 
 
 def _recorded(key: str, recorded: list[warnings.WarningMessage]) -> list[dict[str, str]]:
@@ -373,8 +387,7 @@ def _session_task(index: int) -> tuple[dict[str, Any], dict[str, list[tuple[str,
     values: dict[str, Any] = {}
     caught: dict[str, list[tuple[str, str]]] = {}
     for work in works:
-        with warnings.catch_warnings(record=True) as recorded:
-            warnings.simplefilter("always")
+        with _recording() as recorded:
             try:
                 values[work.key] = work.compute(one, ctx)
             except PapaError as exc:

@@ -84,6 +84,18 @@ def test_missing_section_says_why_and_warnings_are_listed(tmp_path):
     assert table.loc[0, "value"] == 4800 and table.loc[0, "verdict"] == "same"
 
 
+def test_a_socket_left_open_elsewhere_is_not_a_warning_of_the_report(tmp_path):
+    # the garbage collector fires ResourceWarning in whichever stage runs at the time
+    def leaky(dataset, ctx, section):
+        warnings.warn("unclosed socket", ResourceWarning, stacklevel=1)
+        _ok(dataset, ctx, section)
+
+    result = build_report(
+        load_dataset(EXAMPLE), tmp_path / "r", [Stage("ok", "Working", "", leaky)], progress=False
+    )
+    assert result.warnings["message"].tolist() == ["3 trials excluded for tracking gaps"]
+
+
 def test_bugs_in_a_stage_are_not_hidden(tmp_path):
     def broken(dataset, ctx, section):
         raise ZeroDivisionError("bug")
