@@ -225,12 +225,7 @@ def simulate_study(
     ['HHI', 'HAI-deception']
     """
     plan = _StudyPlan.of("simulate_study", n_hhi, n_deception, n_informed, random_state, config)
-    results = parallel_map(
-        _simulate_task, plan.work(executor), jobs=jobs, executor=executor,
-        progress="simulating sessions" if progress else None,
-    )  # fmt: skip
-    tables = concat_tables([t for t, _ in results])
-    return Dataset(meta=plan.meta([a for _, a in results], name), **tables)
+    return plan.simulate(jobs=jobs, executor=executor, progress=progress, name=name)
 
 
 @dataclass(frozen=True)
@@ -316,26 +311,15 @@ def save_simulated_study(
     plan = _StudyPlan.of(
         "save_simulated_study", n_hhi, n_deception, n_informed, random_state, config
     )
-    # Each frames file stores its session_id column as a categorical over every session of
-    # the study, as the frames of a whole study in memory are saved.
-    ids = sorted(sid for sid, _ in plan.specs)
-    small: list[dict[str, pd.DataFrame]] = [{} for _ in plan.specs]
-    actors: list[dict[str, Any]] = [{} for _ in plan.specs]
-    rows = 0
-    with DatasetWriter(path, format=format, overwrite=overwrite) as writer:
-        for i, (tables, people) in parallel_iter(
-            _simulate_task, plan.work(executor), jobs=jobs, executor=executor,
-            progress="simulating sessions" if progress else None,
-        ):  # fmt: skip
-            frames = tables.pop("frames")
-            sid = plan.specs[i][0]
-            frames["session_id"] = frames["session_id"].cat.set_categories(ids)
-            writer.add_frames(sid, frames)
-            rows += len(frames)
-            small[i], actors[i] = tables, people
-        meta = plan.meta(actors, name)
-        tables = concat_tables(small)
-        return SavedStudy(writer.commit(meta, tables), meta, tables, rows)
+    return plan.save(
+        path,
+        jobs=jobs,
+        executor=executor,
+        progress=progress,
+        name=name,
+        format=format,
+        overwrite=overwrite,
+    )
 
 
 @dataclass(frozen=True)
@@ -346,6 +330,10 @@ class _StudyPlan:
     counts: dict[str, int]
     specs: list[tuple[str, str]]
     root: np.random.SeedSequence
+    #: Per session, its given actors and blocks (None: the protocol's, drawn actors).
+    casts: tuple[SessionCast | None, ...] | None = None
+    #: What the provenance's design also records (e.g. the dataset a twin study copies).
+    origin: Mapping[str, Any] = field(default_factory=dict)
 
     @classmethod
     def of(
@@ -372,27 +360,69 @@ class _StudyPlan:
         ]
         return cls(config, counts, specs, seed_sequence(random_state))
 
-    def work(self, executor: Any) -> list[tuple[str, str, np.random.SeedSequence, StudyConfig]]:
+    def work(self, executor: Any) -> list[tuple[Any, ...]]:
         """One task per session: session ``k`` gets child ``k`` of the root seed."""
         if executor is None:
             _load_kernel(self.config)
         seeds = spawn_seeds(self.root, len(self.specs))
+        casts = self.casts or (None,) * len(self.specs)
         return [
-            (sid, cond, s, self.config) for (sid, cond), s in zip(self.specs, seeds, strict=True)
+            (sid, cond, s, self.config, cast)
+            for (sid, cond), s, cast in zip(self.specs, seeds, casts, strict=True)
         ]
+
+    def simulate(self, *, jobs: int | None, executor: Any, progress: bool, name: str) -> Dataset:
+        """Every session, in memory, as one dataset."""
+        results = parallel_map(
+            _simulate_task, self.work(executor), jobs=jobs, executor=executor,
+            progress="simulating sessions" if progress else None,
+        )  # fmt: skip
+        tables = concat_tables([t for t, _ in results])
+        return Dataset(meta=self.meta([a for _, a in results], name), **tables)
+
+    def save(
+        self,
+        path: str | Path,
+        *,
+        jobs: int | None,
+        executor: Any,
+        progress: bool,
+        name: str,
+        format: Literal["parquet", "csv"],
+        overwrite: bool,
+    ) -> SavedStudy:
+        """Every session straight into the dataset folder ``path``, one at a time."""
+        # Each frames file stores its session_id column as a categorical over every session
+        # of the study, as the frames of a whole study in memory are saved.
+        ids = sorted(sid for sid, _ in self.specs)
+        small: list[dict[str, pd.DataFrame]] = [{} for _ in self.specs]
+        actors: list[dict[str, Any]] = [{} for _ in self.specs]
+        rows = 0
+        with DatasetWriter(path, format=format, overwrite=overwrite) as writer:
+            for i, (tables, people) in parallel_iter(
+                _simulate_task, self.work(executor), jobs=jobs, executor=executor,
+                progress="simulating sessions" if progress else None,
+            ):  # fmt: skip
+                frames = tables.pop("frames")
+                sid = self.specs[i][0]
+                frames["session_id"] = frames["session_id"].cat.set_categories(ids)
+                writer.add_frames(sid, frames)
+                rows += len(frames)
+                small[i], actors[i] = tables, people
+            meta = self.meta(actors, name)
+            tables = concat_tables(small)
+            return SavedStudy(writer.commit(meta, tables), meta, tables, rows)
 
     def meta(self, actors: list[dict[str, Any]], name: str) -> DatasetMeta:
         """The dataset's metadata, from every session's actors in session order."""
-        design = {"sessions": [list(s) for s in self.specs], "counts": self.counts}
+        design = {"sessions": [list(s) for s in self.specs], "counts": self.counts, **self.origin}
         merged: dict[str, Any] = {}
         for people in actors:
             merged.update(people)
         return _meta(merged, self.config, self.root, design, name)
 
 
-def _simulate_task(
-    item: tuple[str, str, np.random.SeedSequence, StudyConfig],
-) -> tuple[dict[str, pd.DataFrame], dict[str, Any]]:
+def _simulate_task(item: tuple[Any, ...]) -> tuple[dict[str, pd.DataFrame], dict[str, Any]]:
     return _simulate(*item)
 
 
@@ -413,14 +443,27 @@ def _check_condition(condition: str) -> None:
         raise InputError(f"unknown condition {condition!r}; expected one of {list(CONDITIONS)}")
 
 
-def _simulate(
-    session_id: str, condition: str, seed: np.random.SeedSequence, config: StudyConfig
-) -> tuple[dict[str, pd.DataFrame], dict[str, Any]]:
-    """One session's tables (participants, sessions, blocks, trials, frames) and actors."""
-    _check_condition(condition)
-    plan = config.protocol.blocks()
-    streams = seed.spawn(1 + len(plan))
-    rng = np.random.default_rng(streams[0])
+@dataclass(frozen=True)
+class SessionCast:
+    """A session's given actors and blocks, instead of the protocol's and the population's.
+
+    Attributes
+    ----------
+    people : dict of str to ActorParams
+        The session's participants by id.
+    blocks : tuple of tuple
+        One ``(block, phase, actor_A, actor_B, n_trials, layout)`` per block, in order
+        (``layout`` as :func:`~papa_analysis.simulate.protocol.trial_schedule`'s).
+    """
+
+    people: Mapping[str, ActorParams]
+    blocks: tuple[tuple[int, str, str, str, int, str], ...]
+
+
+def _protocol_cast(
+    session_id: str, condition: str, rng: np.random.Generator, config: StudyConfig
+) -> SessionCast:
+    """The protocol's blocks, with humans drawn from the population (and PAPA in HAI)."""
     shift = float(config.sigma_s_shift.get(condition, 0.0))
     first = config.population.draw(rng, config.papa, sigma_s_shift=shift)
     if condition == "HHI":
@@ -429,18 +472,41 @@ def _simulate(
     else:
         second = config.papa
         ids = (f"{session_id}-p1", f"{session_id}-papa")
-    people = dict(zip(ids, (first, second), strict=True))
+    blocks = tuple(
+        (row.block, row.phase, *((ids[1], ids[0]) if row.swap else ids), row.n_trials, row.layout)
+        for row in config.protocol.blocks().itertuples(index=False)
+    )
+    return SessionCast(dict(zip(ids, (first, second), strict=True)), blocks)
+
+
+def _simulate(
+    session_id: str,
+    condition: str,
+    seed: np.random.SeedSequence,
+    config: StudyConfig,
+    cast: SessionCast | None = None,
+) -> tuple[dict[str, pd.DataFrame], dict[str, Any]]:
+    """One session's tables (participants, sessions, blocks, trials, frames) and actors.
+
+    Without ``cast`` the session follows the protocol with humans drawn from the
+    population; with it, its actors and blocks are the cast's (a digital twin's session).
+    """
+    _check_condition(condition)
+    n_blocks = len(config.protocol.blocks()) if cast is None else len(cast.blocks)
+    streams = seed.spawn(1 + n_blocks)
+    if cast is None:
+        cast = _protocol_cast(session_id, condition, np.random.default_rng(streams[0]), config)
+    people = cast.people
     block_rows, trial_parts, frame_parts = [], [], []
-    for row, stream in zip(plan.itertuples(index=False), streams[1:], strict=True):
-        on_a, on_b = (ids[1], ids[0]) if row.swap else ids
+    for (block, phase, on_a, on_b, n_trials, layout), stream in zip(
+        cast.blocks, streams[1:], strict=True
+    ):
         block_rng = np.random.default_rng(stream)
-        schedule = trial_schedule(
-            block_rng, config.geometry, config.protocol, row.n_trials, row.layout
-        )
+        schedule = trial_schedule(block_rng, config.geometry, config.protocol, n_trials, layout)
         rec, arrays = simulate_block(people[on_a], people[on_b], schedule, config, block_rng)
-        block_rows.append((session_id, row.block, row.phase, on_a, on_b))
-        trial_parts.append(trials_table(session_id, row.block, schedule, rec))
-        frame_parts.append((row.block, arrays))
+        block_rows.append((session_id, block, phase, on_a, on_b))
+        trial_parts.append(trials_table(session_id, block, schedule, rec))
+        frame_parts.append((block, arrays))
     blocks = pd.DataFrame(
         block_rows, columns=["session_id", "block", "phase", "actor_A", "actor_B"]
     )
