@@ -7,6 +7,10 @@
 - :func:`calibrate_agent_scale`, :func:`fit_agent_scale`, :func:`auxiliary_statistics`:
   the same parameters on the agent's own scale (the continuous decision process), by
   indirect inference on simulated studies (``agent_scale``).
+- :func:`fit_movement`: each participant's movement gains (equations 1-2), reaction delay
+  and movement noise from their frames, with bootstrap intervals (``movement``; the
+  movements and goals in ``movement_paths``, the speed fit in ``movement_speed``, the
+  heading fit in ``movement_heading``).
 - :func:`parameter_recovery`, :func:`plot_recovery`, :class:`ModelSimulator`,
   :func:`synthetic_decisions`, :func:`simulate_choices`: simulate with known parameters,
   refit, report bias and coverage (``recovery``).
@@ -36,6 +40,7 @@ from papa_analysis.fit.likelihood import (
     pass_design,
     pickup_design,
 )
+from papa_analysis.fit.movement import fit_movement
 from papa_analysis.fit.recovery import (
     ModelSimulator,
     RecoveryResult,
@@ -64,6 +69,7 @@ __all__ = [
     "decision_design",
     "drive_of",
     "fit_agent_scale",
+    "fit_movement",
     "fit_pass",
     "fit_pickup",
     "log_likelihood",
