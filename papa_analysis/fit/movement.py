@@ -28,6 +28,12 @@ import pandas as pd
 
 from papa_analysis.coverage import warn_left_out
 from papa_analysis.errors import InputError
+from papa_analysis.fit.movement_heading import (
+    HeadingStats,
+    fit_heading,
+    heading_stats,
+    noise_scale,
+)
 from papa_analysis.fit.movement_paths import Movements, hand_movements
 from papa_analysis.fit.movement_speed import SpeedStats, fit_speed, speed_stats
 from papa_analysis.inputs import (
@@ -49,7 +55,12 @@ PARAMETERS: tuple[str, ...] = (
     "v_max_mps",
     "k_v",
     "b_v",
+    "k_g",
+    "b_g",
+    "c1",
+    "c2",
     "reaction_delay_s",
+    "heading_diffusion",
     "vmax_cv",
     "heading_start_sd_rad",
     "reaction_delay_sd_s",
@@ -72,6 +83,12 @@ MIN_SEGMENTS: int = 10
 REST_RADIUS_M: float = 0.06
 #: Default bootstrap replicates.
 N_BOOT: int = 200
+#: The model's defaults, where the fit fixes a parameter it cannot separate.
+DEFAULT = MovementParams()
+#: Parameters reported at the model's value (``fitted`` False): the frames determine the
+#: heading stiffness ``k_g (exp(-c1 d) + c2)`` over the task's distances, not the three
+#: factors (``docs/fitting.md``).
+FIXED: tuple[str, ...] = ("c1", "c2")
 
 
 @dataclass(frozen=True)
@@ -84,7 +101,7 @@ class _Participant:
 
     n: int
     speed: SpeedStats
-    speed_owner: np.ndarray
+    heading: HeadingStats
     delays: np.ndarray
     delay_owner: np.ndarray
     start_errors: np.ndarray
@@ -225,17 +242,17 @@ def _collect(moves: Movements, pid: str, geometry: Any) -> _Participant:
     table = moves.table
     rows = np.flatnonzero((table["participant_id"] == pid).to_numpy())
     mine = table.iloc[rows]
-    samples = [moves.samples(int(r)) for r in rows]
+    t, x, y = ([moves.samples(int(r))[k] for r in rows] for k in range(3))
     kind = mine["goal_kind"].to_numpy()
     goals = mine[["goal_x", "goal_y"]].to_numpy(dtype=float)
     owner = np.arange(rows.size)
-    speed = speed_stats([s[0] for s in samples], [s[1] for s in samples],
-                        [s[2] for s in samples], goals)  # fmt: skip
+    speed = speed_stats(t, x, y, goals)
+    heading = heading_stats(t, x, y, goals, DEFAULT.c1, DEFAULT.c2)
     to_disc = kind == "disc"
     event = mine["event_time"].to_numpy(dtype=float)
     timed = to_disc & np.isfinite(event)
-    delays = np.array([_onset(*samples[j]) for j in np.flatnonzero(timed)]) - event[timed]
-    start_errors = np.array([_start_error(*samples[j], *goals[j]) for j in np.flatnonzero(to_disc)])
+    delays = np.array([_onset(t[j], x[j], y[j]) for j in np.flatnonzero(timed)]) - event[timed]
+    start_errors = np.array([_start_error(x[j], y[j], *goals[j]) for j in np.flatnonzero(to_disc)])
     rest = np.array([geometry.rest(s) for s in mine["side"]], dtype=float).reshape(-1, 2)
     near = (~to_disc) & (np.hypot(*(goals - rest).T) <= REST_RADIUS_M)
     offsets = np.empty((0, 2))
@@ -252,7 +269,7 @@ def _collect(moves: Movements, pid: str, geometry: Any) -> _Participant:
     return _Participant(
         n=rows.size,
         speed=speed,
-        speed_owner=owner,
+        heading=heading,
         delays=delays,
         delay_owner=owner[timed],
         start_errors=start_errors,
@@ -272,28 +289,32 @@ def _onset(t: np.ndarray, x: np.ndarray, y: np.ndarray) -> float:
     return float(min(max(t0, t[0]), t[1]))
 
 
-def _start_error(t: np.ndarray, x: np.ndarray, y: np.ndarray, gx: float, gy: float) -> float:
+def _start_error(x: np.ndarray, y: np.ndarray, gx: float, gy: float) -> float:
     """Initial heading (first two sampling intervals) minus the bearing of the goal."""
-    del t
     heading = np.arctan2(y[2] - y[0], x[2] - x[0])
     bearing = np.arctan2(gy - y[0], gx - x[0])
     return float((heading - bearing + np.pi) % (2.0 * np.pi) - np.pi)
 
 
-def _estimates(d: _Participant, counts: np.ndarray, dt: float) -> dict[str, tuple[float, int]]:
+def _estimates(
+    d: _Participant, counts: np.ndarray, dt: float, kappa: float | None
+) -> dict[str, tuple[float, int]]:
     """Every estimable parameter ``name -> (value, movements used)`` for movements drawn
-    ``counts`` times each (all ones: the data)."""
+    ``counts`` times each (all ones: the data), and the heading residual's ``kappa`` (None:
+    compute it, for the full data)."""
     out: dict[str, tuple[float, int]] = {}
-    rows = _rows(d.speed_owner, counts)
-    if rows.size >= MIN_SEGMENTS:
-        fit = fit_speed(d.speed.take(rows))
-        if fit is not None:
+    rows = np.repeat(np.arange(d.n), counts)
+    fit = fit_speed(d.speed.take(rows)) if rows.size >= MIN_SEGMENTS else None
+    if fit is not None:
+        used = int(fit.used.sum())
+        if used >= MIN_SEGMENTS:
             euler = 1.0 + fit.b_v * dt / 2.0
-            used = int(fit.used.sum())
             out["v_max_mps"] = (fit.v_max, used)
             out["k_v"] = (fit.k_v / euler, used)
             out["b_v"] = (fit.b_v / euler, used)
             out["vmax_cv"] = (fit.vmax_cv, used)
+        # equation (1) is fitted on the movements that follow equation (2) to their goal
+        out.update(_heading(d.heading.take(rows), fit.used, dt, kappa))
     delays = d.delays[_rows(d.delay_owner, counts)]
     if delays.size >= MIN_SEGMENTS:
         q10, q50 = np.quantile(delays, [0.1, 0.5])
@@ -308,6 +329,35 @@ def _estimates(d: _Participant, counts: np.ndarray, dt: float) -> dict[str, tupl
     return out
 
 
+def _heading(
+    stats: HeadingStats, used: np.ndarray, dt: float, kappa: float | None
+) -> dict[str, tuple[float, int]]:
+    """``k_g, b_g`` (and ``c1, c2`` at the model's values), ``heading_diffusion`` and, under
+    ``"_kappa"``, the noise scale used."""
+    fit = fit_heading(stats, used)
+    if fit is None or fit.used < MIN_SEGMENTS:
+        return {}
+    euler = 1.0 + fit.b_g * dt / 2.0
+    if kappa is None:
+        here = used & (stats.rows > 0)
+        kappa = noise_scale(
+            fit.b_g,
+            fit.k_g * float(np.median(stats.stiffness[here])),
+            float(np.median(stats.speed[here])),
+            float(np.median(stats.period[here])),
+            float(np.median(stats.jitter[here])),
+            dt,
+        )
+    return {
+        "k_g": (fit.k_g / euler, fit.used),
+        "b_g": (fit.b_g / euler, fit.used),
+        "c1": (DEFAULT.c1, 0),
+        "c2": (DEFAULT.c2, 0),
+        "heading_diffusion": (float(np.sqrt(fit.residual_var / kappa)), fit.used),
+        "_kappa": (kappa, 0),
+    }
+
+
 def _rows(owner: np.ndarray, counts: np.ndarray) -> np.ndarray:
     """Rows of a component whose movements were drawn, each repeated as often as drawn."""
     return np.repeat(np.arange(owner.size), counts[owner])
@@ -317,17 +367,23 @@ def _fit_one(
     item: tuple[_Participant, int, float, np.random.SeedSequence, float],
 ) -> dict[str, dict[str, Any]]:
     d, n_boot, level, seed, dt = item
-    full = _estimates(d, np.ones(d.n, dtype=np.int64), dt)
+    full = _estimates(d, np.ones(d.n, dtype=np.int64), dt, None)
+    # the noise scale depends on the gains only weakly: replicates reuse the data's
+    kappa = full.pop("_kappa", (None, 0))[0]
     rng = np.random.default_rng(seed)
     draws: dict[str, list[float]] = {name: [] for name in full}
     for _ in range(n_boot):
         counts = np.bincount(rng.integers(0, d.n, d.n), minlength=d.n)
-        for name, (value, _used) in _estimates(d, counts, dt).items():
+        for name, (value, _used) in _estimates(d, counts, dt, kappa).items():
             if name in draws:
                 draws[name].append(value)
     alpha = (1.0 - level) / 2.0
     out = {}
     for name, (value, used) in full.items():
+        if name in FIXED:
+            out[name] = {"estimate": value, "ci_low": np.nan, "ci_high": np.nan,
+                         "n_segments": 0, "n_boot": 0, "fitted": False}  # fmt: skip
+            continue
         reps = np.asarray(draws[name])
         low, high = np.quantile(reps, [alpha, 1 - alpha]) if reps.size else (np.nan, np.nan)
         out[name] = {
