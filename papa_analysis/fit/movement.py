@@ -372,7 +372,7 @@ def _fit_one(
     kappa = full.pop("_kappa", (None, 0))[0]
     rng = np.random.default_rng(seed)
     draws: dict[str, list[float]] = {name: [] for name in full}
-    for _ in range(n_boot):
+    for _ in range(n_boot if d.n else 0):
         counts = np.bincount(rng.integers(0, d.n, d.n), minlength=d.n)
         for name, (value, _used) in _estimates(d, counts, dt, kappa).items():
             if name in draws:

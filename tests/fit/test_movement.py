@@ -1,0 +1,161 @@
+"""fit_movement: recovery of simulated humans' movement gains and noise, determinism, inputs.
+
+The study is small (three HHI pairs and one HAI session, one block of 60 trials) and is
+simulated and fitted once per module; the true parameters are the dataset's provenance
+``actors``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import fields
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from papa_analysis.errors import InputError, LeftOutWarning
+from papa_analysis.fit import fit_movement
+from papa_analysis.fit.movement import COLUMNS, FIXED, PARAMETERS
+from papa_analysis.fit.movement_paths import hand_movements
+from papa_analysis.model.params import MovementParams
+from papa_analysis.simulate import StudyConfig, simulate_study
+from papa_analysis.simulate.actors import NoiseParams
+from papa_analysis.simulate.protocol import Protocol
+
+GAINS = ("v_max_mps", "k_v", "b_v", "k_g", "b_g")
+NOISE = (
+    "heading_diffusion",
+    "vmax_cv",
+    "heading_start_sd_rad",
+    "reaction_delay_sd_s",
+    "rest_aim_sd_m",
+)
+
+
+@pytest.fixture(scope="module")
+def study():
+    config = StudyConfig(protocol=Protocol(n_blocks=1, n_trials=60))
+    return simulate_study(n_hhi=3, n_deception=0, n_informed=1, random_state=11, config=config)
+
+
+@pytest.fixture(scope="module")
+def fitted(study):
+    return fit_movement(study, n_boot=20, random_state=3)
+
+
+def _truth(study, pid: str, parameter: str) -> float:
+    actor = study.meta.provenance["actors"][pid]
+    for group in ("movement", "noise"):
+        if parameter in actor[group]:
+            return actor[group][parameter]
+    return actor[parameter]
+
+
+def _median_error(study, fitted, parameters) -> pd.Series:
+    rows = fitted[fitted["parameter"].isin(parameters)]
+    truth = [_truth(study, p, q) for p, q in zip(rows["participant_id"], rows["parameter"])]
+    error = (rows["estimate"] / np.array(truth) - 1.0).abs()
+    return error.groupby(rows["parameter"].to_numpy()).median()
+
+
+def test_table_shape_and_names(study, fitted):
+    assert list(fitted.columns) == list(COLUMNS)
+    humans = study.participants.loc[study.participants["kind"] == "human", "participant_id"]
+    assert sorted(fitted["participant_id"].unique()) == sorted(humans)  # PAPA is not fitted
+    allowed = {f.name for f in fields(MovementParams)} | {f.name for f in fields(NoiseParams)}
+    allowed.add("reaction_delay_s")
+    assert set(fitted["parameter"]) == set(PARAMETERS) <= allowed
+    fixed = fitted[~fitted["fitted"]]
+    assert set(fixed["parameter"]) == set(FIXED)
+    assert fixed["ci_low"].isna().all() and (fixed["estimate"] == 0.4).all()
+    free = fitted[fitted["fitted"]]
+    assert (free["n_boot"] > 0).all() and (free["n_segments"] >= 10).all()
+    assert (free["ci_low"] <= free["ci_high"]).all()
+
+
+def test_gains_recovered_within_10_percent(study, fitted):
+    error = _median_error(study, fitted, GAINS)
+    assert (error <= 0.10).all(), error.to_dict()
+
+
+def test_noise_and_delay_recovered(study, fitted):
+    error = _median_error(study, fitted, NOISE)
+    assert (error <= 0.20).all(), error.to_dict()
+    assert _median_error(study, fitted, ["reaction_delay_s"]).iat[0] <= 0.10
+
+
+def test_intervals_cover_most_true_gains(study, fitted):
+    rows = fitted[fitted["parameter"].isin(GAINS + NOISE)]
+    truth = np.array(
+        [_truth(study, p, q) for p, q in zip(rows["participant_id"], rows["parameter"])]
+    )
+    inside = (rows["ci_low"].to_numpy() <= truth) & (truth <= rows["ci_high"].to_numpy())
+    assert inside.mean() >= 0.6
+
+
+def test_deterministic_whatever_the_jobs(study):
+    one = ["hhi01-p1", "hhi02-p2"]
+    a = fit_movement(study, participants=one, n_boot=5, random_state=7)
+    b = fit_movement(study, participants=one, n_boot=5, random_state=7, jobs=2)
+    pd.testing.assert_frame_equal(a, b)
+    c = fit_movement(study, participants=one, n_boot=5, random_state=8)
+    assert not np.allclose(a["ci_low"].fillna(0), c["ci_low"].fillna(0))
+
+
+def test_continuous_time_gains_are_the_euler_ones_stretched(study, fitted):
+    pid = "hhi01-p1"
+    cont = fit_movement(study, participants=[pid], n_boot=0, update_rate_hz=None)
+    euler = fitted[fitted["participant_id"] == pid].set_index("parameter")["estimate"]
+    cont = cont.set_index("parameter")["estimate"]
+    b = cont["b_v"]
+    # the simulator's semi-implicit Euler step acts like a continuous damping b / (1 - b dt/2)
+    assert euler["b_v"] == pytest.approx(b / (1 + b / 80.0 / 2.0))
+    assert euler["v_max_mps"] == pytest.approx(cont["v_max_mps"])
+    assert np.isnan(fit_movement(study, participants=[pid], n_boot=0)["ci_low"]).all()
+
+
+def test_goals_of_movements(study):
+    moves = hand_movements(study, ["hhi01-p1"], 0.02)
+    table = moves.table
+    assert set(table["goal_kind"]) == {"disc", "arrival"}
+    to_disc = table[table["goal_kind"] == "disc"]
+    trials = study.trials
+    goals = list(zip(to_disc["goal_x"].round(6), to_disc["goal_y"].round(6)))
+    # a pick-up's disc lies where it appeared, a receive's where the coactor released it
+    appeared = set(zip(trials["disc_x"].round(6), trials["disc_y"].round(6)))
+    released = set(zip(trials["release_x"].round(6), trials["release_y"].round(6)))
+    assert set(goals) <= appeared | released
+    # a reach to a disc that appeared while the hand stood still starts after its appearance
+    # (in the other reaches the hand was still returning to rest when the disc appeared)
+    pickups = to_disc[[g in appeared for g in goals]]
+    timed = pickups["event_time"].notna()
+    assert timed.sum() >= 10
+    assert (pickups.loc[timed, "event_time"] <= pickups.loc[timed, "t_start"] + 0.03).all()
+
+
+def test_too_few_movements_are_left_out_with_a_warning():
+    config = StudyConfig(protocol=Protocol(n_blocks=1, n_trials=4))
+    tiny = simulate_study(n_hhi=1, n_deception=0, n_informed=0, random_state=2, config=config)
+    with pytest.warns(LeftOutWarning, match="fewer than 10 usable movements"):
+        fit = fit_movement(tiny, n_boot=2, random_state=0)
+    assert "reaction_delay_s" not in set(fit["parameter"])
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"participants": ["nobody"]}, "participants \\['nobody'\\] are not in"),
+        ({"participants": "hhi01-p1"}, "must be a list of participant ids"),
+        ({"ci_level": 1.0}, "ci_level must be a number in \\(0, 1\\)"),
+        ({"n_boot": -1}, "n_boot"),
+        ({"update_rate_hz": 0}, "update_rate_hz"),
+    ],
+)
+def test_bad_options_are_named(study, kwargs, message):
+    with pytest.raises(InputError, match=message):
+        fit_movement(study, **kwargs)
+
+
+def test_not_a_dataset():
+    with pytest.raises(InputError, match="fit_movement: dataset: expected a papa_analysis.io"):
+        fit_movement(pd.DataFrame())
