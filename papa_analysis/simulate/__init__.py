@@ -35,6 +35,7 @@ from papa_analysis.simulate.twins import (
     save_twin_studies,
     simulate_twins,
     study_design,
+    twin_study,
 )
 
 __all__ = [
@@ -61,5 +62,6 @@ __all__ = [
     "simulate_twins",
     "study_design",
     "trial_schedule",
+    "twin_study",
     "write_actors",
 ]

@@ -18,7 +18,13 @@ from typing import Any, Literal
 import pandas as pd
 
 from papa_analysis.errors import InputError
-from papa_analysis.inputs import RandomState, check_integer, require_dataset, require_instance
+from papa_analysis.inputs import (
+    RandomState,
+    check_integer,
+    require_dataset,
+    require_instance,
+    seed_sequence,
+)
 from papa_analysis.io.dataset import Dataset
 from papa_analysis.io.save import check_target
 from papa_analysis.parallel import spawn_seeds
@@ -38,7 +44,7 @@ class StudyDesign:
         One row per block: ``session_id``, ``condition``, ``block``, ``phase``,
         ``actor_A``, ``actor_B``, ``n_trials``, ``layout`` (``centre-green`` for a practice
         block whose discs are all green at one place, else ``random``), in session and
-        block order.
+        block order (sessions as in the sessions table).
     """
 
     name: str
@@ -128,7 +134,9 @@ def study_design(dataset: Any) -> StudyDesign:
     centre = (blocks["phase"] == "practice") & blocks["all_green"] & (blocks["places"] == 1)
     blocks["layout"] = centre.map({True: "centre-green", False: "random"})
     columns = ["session_id", "condition", "block", "phase", "actor_A", "actor_B", "n_trials"]
-    table = blocks[[*columns, "layout"]].sort_values(["session_id", "block"], ignore_index=True)
+    order = {sid: k for k, sid in enumerate(dataset.sessions["session_id"].astype(str))}
+    blocks["order"] = blocks["session_id"].map(order)
+    table = blocks.sort_values(["order", "block"], ignore_index=True)[[*columns, "layout"]]
     return StudyDesign(dataset.meta.name, table)
 
 
@@ -209,11 +217,47 @@ def simulate_twins(
     require_instance(actors, "simulate_twins: actors", Actors, "an Actors (read_actors)")
     seeds = _replicate_seeds(random_state, replicates)
     return [
-        _plan(design, actors, seed, config, "simulate_twins").simulate(
-            jobs=jobs, executor=executor, progress=progress, name=f"{design.name}-twins-{r + 1}"
+        twin_study(
+            design,
+            actors,
+            seed,
+            config=config,
+            jobs=jobs,
+            executor=executor,
+            progress=progress,
+            name=f"{design.name}-twins-{r + 1}",
         )
         for r, seed in enumerate(seeds)
     ]
+
+
+def twin_study(
+    design: StudyDesign,
+    actors: Actors,
+    random_state: RandomState,
+    *,
+    config: StudyConfig | None = None,
+    jobs: int | None = 1,
+    executor: Any = None,
+    progress: bool = False,
+    name: str = "twin-study",
+) -> Dataset:
+    """One twin study of ``design`` whose root seed is ``random_state``.
+
+    Replicate ``r`` of :func:`simulate_twins` is ``twin_study(design, actors,
+    spawn_seeds(random_state, replicates)[r])``; see it for the parameters.
+
+    Examples
+    --------
+    >>> from papa_analysis.simulate import Protocol, simulate_study
+    >>> cfg = StudyConfig(protocol=Protocol(n_blocks=1, n_trials=4))
+    >>> study = simulate_study(n_hhi=1, n_deception=0, n_informed=0, random_state=1, config=cfg)
+    >>> twin_study(study_design(study), Actors.from_simulated(study), 2, config=cfg).meta.name
+    'twin-study'
+    """
+    require_instance(actors, "twin_study: actors", Actors, "an Actors (read_actors)")
+    plan = _plan(design, actors, seed_sequence(random_state), config, "twin_study")
+    return plan.simulate(jobs=jobs, executor=executor, progress=progress, name=name)
 
 
 def save_twin_studies(
@@ -270,7 +314,9 @@ def save_twin_studies(
     """
     require_instance(actors, "save_twin_studies: actors", Actors, "an Actors (read_actors)")
     seeds = _replicate_seeds(random_state, replicates)
-    plans = [_plan(design, actors, seed, config, "save_twin_studies") for seed in seeds]
+    plans = [
+        _plan(design, actors, seed_sequence(seed), config, "save_twin_studies") for seed in seeds
+    ]
     root = Path(out)
     if not root.parent.is_dir():
         raise InputError(f"{root}: its folder {root.parent} does not exist")
