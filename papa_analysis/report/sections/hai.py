@@ -7,6 +7,7 @@ import warnings
 from typing import Any
 
 import numpy as np
+import pandas as pd
 from scipy import stats
 
 from papa_analysis.coverage import no_block, sessions_without_phase, warn_left_out
@@ -290,6 +291,47 @@ def build_trajectories(dataset: Dataset, ctx: Context, section: Section) -> None
         ),
         Table("heatmap_panels", panels, "Sessions and frame rows behind each heat map."),
     )
+    pairs, actors, results = emd_levels(ctx)
+    section.add(
+        Text(
+            "Signatures: 50 x 62 histograms of hand positions per block, per pair and per "
+            "actor; EMD with city-block ground distance between signatures of the same "
+            "block and group (actors: also standing on the same side), in metres; each "
+            "unit's mean EMD to the others is averaged over blocks (the paper prints a "
+            "different unit, so only directions and significance are compared)."
+        ),
+        Table(
+            "emd_pairwise_pair_level", pairs, "EMD between pairs of the same condition and block."
+        ),
+        Table(
+            "emd_pairwise_individual_level",
+            actors,
+            "EMD between actors of the same group, block and side.",
+        ),
+    )
+    for level in EMD_GROUPS:
+        if level not in results:
+            section.add(Missing(f"the {level}-level EMD", "no two units share a group and block"))
+    section.add(_emd_figure(results))
+    for level, result in results.items():
+        _comparison_tables(section, f"emd_{level}", result)
+        if sessions_of(dataset, "HAI-deception", "HAI-informed") and sessions_of(dataset, "HHI"):
+            _emd_verdicts(section, level, result)
+
+
+def emd_levels(ctx: Context) -> tuple[pd.DataFrame, pd.DataFrame, dict[str, GroupComparison]]:
+    """The EMDs between pairs and between actors, and each level's comparison of groups.
+
+    From the :data:`TRAJECTORIES` work of ``ctx``. Returns the pair-level and the
+    individual-level pairwise EMD tables and, per level with EMDs (``"pair"``,
+    ``"individual"``), the comparison of each unit's mean EMD across groups.
+
+    Raises
+    ------
+    NotIdentifiableError
+        If no session has an experimental block or no two signatures can be compared.
+    """
+    parts = ctx.session_results(TRAJECTORIES)
     unusable = sorted(sid for sid, p in parts if p["pair"] is None)
     warn_left_out("signatures", "session", unusable, no_block(STUDY_PHASES))
     usable = [p for p in by_session(parts) if p["pair"] is not None]
@@ -309,38 +351,15 @@ def build_trajectories(dataset: Dataset, ctx: Context, section: Section) -> None
         raise NotIdentifiableError(
             "no two signatures share a condition and block, so no EMD can be computed"
         )
-    section.add(
-        Text(
-            "Signatures: 50 x 62 histograms of hand positions per block, per pair and per "
-            "actor; EMD with city-block ground distance between signatures of the same "
-            "block and group (actors: also standing on the same side), in metres; each "
-            "unit's mean EMD to the others is averaged over blocks (the paper prints a "
-            "different unit, so only directions and significance are compared)."
-        ),
-        Table(
-            "emd_pairwise_pair_level", pairs, "EMD between pairs of the same condition and block."
-        ),
-        Table(
-            "emd_pairwise_individual_level",
-            actors,
-            "EMD between actors of the same group, block and side.",
-        ),
-    )
     results = {}
     for level, emd, group, drop in (
         ("pair", pairs, "condition", []),
         ("individual", actors, "agent_group", ["side"]),
     ):
-        if emd.empty:
-            section.add(Missing(f"the {level}-level EMD", "no two units share a group and block"))
-            continue
-        per_unit = mean_emd_per_unit(emd.drop(columns=drop))
-        results[level] = emd_comparisons(per_unit, group=group)["emd"]
-    section.add(_emd_figure(results))
-    for level, result in results.items():
-        _comparison_tables(section, f"emd_{level}", result)
-        if sessions_of(dataset, "HAI-deception", "HAI-informed") and sessions_of(dataset, "HHI"):
-            _emd_verdicts(section, level, result)
+        if not emd.empty:
+            per_unit = mean_emd_per_unit(emd.drop(columns=drop))
+            results[level] = emd_comparisons(per_unit, group=group)["emd"]
+    return pairs, actors, results
 
 
 def _emd_figure(results: dict[str, GroupComparison]) -> Figure:
