@@ -614,7 +614,7 @@ def actors_toml(actors: Actors) -> str:
     lines = [
         "# papa-analysis actors file: model parameters of every participant (data, not code).",
         "# Read by papa simulate --actors, papa check-model and papa power; see "
-        "docs/calibration.md.",
+        "docs/fitting.md (Calibration).",
         f"format = {_value(FORMAT)}",
         f"version = {VERSION}",
         f"source = {_value(actors.source)}",

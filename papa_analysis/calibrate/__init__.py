@@ -1,0 +1,14 @@
+"""Calibrate the model to people and check it: digital twins and the predictive check.
+
+- :func:`check_model`: every statistic of the report on the study against the same
+  statistic on its twins (the study's design simulated with each participant replaced by
+  their fitted parameters), with a prediction interval and a verdict per row (``check``).
+
+The twins' parameters live in an actors file (:mod:`papa_analysis.simulate.actors_file`).
+This package sits above the analyses, the report and the simulator, and imports all three;
+none of them imports it. ``docs/fitting.md`` (Calibration) describes the loop.
+"""
+
+from papa_analysis.calibrate.check import CHECK_COLUMNS, ModelCheck, check_model, compare
+
+__all__ = ["CHECK_COLUMNS", "ModelCheck", "check_model", "compare"]
