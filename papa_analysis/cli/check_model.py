@@ -23,7 +23,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "check-model",
         "Predictive check: every statistic of the report on DATA against the same statistic "
         "on twin studies (DATA's design, each participant replaced by their twin from the "
-        "actors file), with a 95 % interval over replicates and a verdict per row.",
+        "actors file), with a 95-percent interval over replicates and a verdict per row.",
         "papa check-model DATA --actors actors.toml --replicates 20 --out check.csv --jobs 2",
     )
     parser.add_argument("data", help="dataset folder (holding datapackage.json)")
