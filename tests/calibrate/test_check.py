@@ -74,3 +74,19 @@ def test_check_refuses_bad_arguments(tiny_study, true_actors):
         check_model(tiny_study, true_actors, replicates=1)
     with pytest.raises(InputError, match="actors"):
         check_model(tiny_study, object())
+
+
+def test_plot_check_puts_every_inside_row_within_the_band(checked):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from papa_analysis.calibrate import plot_check
+
+    drawn = plot_check(checked)
+    decided = checked.table[checked.table["verdict"] != "not computed"]
+    assert len(drawn.data) == len(decided)
+    within = drawn.data["position"].abs() <= 1
+    assert (within == (drawn.data["verdict"] == "inside")).all()
+    assert drawn.ax.get_title().startswith(f"Predictive check: {int(within.sum())} of")
+    with pytest.raises(InputError, match="ModelCheck"):
+        plot_check(checked.table)

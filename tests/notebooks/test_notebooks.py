@@ -32,6 +32,7 @@ MIN_FIGURES = {
     "03_movement": 5,
     "04_your_own_data": 3,
     "05_the_model": 4,
+    "06_calibrate": 2,
 }
 
 #: Seconds any one cell may take.
