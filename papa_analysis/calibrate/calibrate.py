@@ -15,10 +15,15 @@
   the HHI holders (the trial-level ``sigma_s`` is nearly unbiased, ``docs/fitting.md``),
   added to the agent-scale ``sigma_s`` of that condition's humans.
 
+- per participant who passed at least :data:`MIN_PASSES` times, the preferred pass point
+  (``pass_offset_m``): their mean release position minus the mean release position, from
+  the same side, of one twin study with every offset 0 (which removes where the hand
+  stops short of its goal).
+
 What the data do not determine is the simulator's population centre
 (:class:`~papa_analysis.simulate.HumanPopulation`): the drive noise, urgency, pass
-scatter, pauses, ``pickup_height_exponent`` (0, the simulated humans' reading of the
-distances, which the pick-up calibration assumes) and a zero pass offset. Agents are PAPA
+scatter, pauses and ``pickup_height_exponent`` (0, the simulated humans' reading of the
+distances, which the pick-up calibration assumes). Agents are PAPA
 (:attr:`StudyConfig.papa`) with their recorded body. Bodies (height, arm length, waist
 height), sex and age are the participants table's.
 """
@@ -75,7 +80,8 @@ def calibrate(
         ``sigma``, ``sigma_s`` plus the population's offset, ``delta_s``), e.g. to
         calibrate the movements alone quickly.
     random_state : int, numpy.random.Generator, SeedSequence or None, default 0
-        Seed of the decision calibrations' simulated studies.
+        Seed of the decision calibrations' simulated studies and of the twin study the
+        pass offsets are measured against.
     jobs, executor, progress : optional
         As :func:`papa_analysis.parallel.parallel_map`, over participants (movements) and
         simulated studies (decisions).
@@ -121,7 +127,7 @@ def calibrate(
         raise InputError(f"calibrate: decisions must be True or False, got {decisions!r}")
     people = dataset.participants.astype({"participant_id": str, "kind": str})
     humans = people.loc[people["kind"] == "human", "participant_id"].tolist()
-    pickup_seed, pass_seed = spawn_seeds(random_state, 2)
+    pickup_seed, pass_seed, offset_seed = spawn_seeds(random_state, 3)
     with warnings.catch_warnings():
         # fit_movement names who it left out; calibrate says what it used instead
         warnings.simplefilter("ignore")
@@ -157,6 +163,10 @@ def calibrate(
             continue
         decision = {**centre, "sigma_s": centre["sigma_s"] + shifts.get(condition.get(pid), 0.0)}
         twins[pid] = _human(values.loc[pid], decision, body, config)
+    offsets = _pass_offsets(dataset, Actors.of(twins), config, offset_seed)
+    twins = {
+        pid: replace(a, pass_offset_m=offsets.get(pid, (0.0, 0.0))) for pid, a in twins.items()
+    }
     return Actors.of(twins, source=dataset.meta.name)
 
 
@@ -278,6 +288,61 @@ def _condition_shifts(dataset: Any, config: StudyConfig) -> dict[str, float]:
         if cond not in sigma:
             _fallback(f"no pass fit of {cond}'s humans; their sigma_s is the HHI humans'")
     return {c: s - sigma["HHI"] for c, s in sigma.items() if c != "HHI"}
+
+
+#: Fewest passes a participant's pass offset is estimated from (else 0, the centre's).
+MIN_PASSES: int = 3
+
+
+def _releases(dataset: Any) -> pd.DataFrame:
+    """Every pass's release position, the passer's id and side."""
+    trials = dataset.trials
+    passed = trials["passed"].astype("boolean").fillna(False).to_numpy(bool)
+    rows = trials[passed].astype({"session_id": str})
+    rows = rows[np.isfinite(rows["release_x"].astype(float)) & rows["pickup_side"].notna()]
+    blocks = dataset.blocks.astype({"session_id": str, "actor_A": str, "actor_B": str})
+    rows = rows.merge(blocks[["session_id", "block", "actor_A", "actor_B"]], how="left")
+    side = rows["pickup_side"].astype(str).to_numpy()
+    return pd.DataFrame(
+        {
+            "participant_id": np.where(side == "A", rows["actor_A"], rows["actor_B"]),
+            "side": side,
+            "x": rows["release_x"].to_numpy(float),
+            "y": rows["release_y"].to_numpy(float),
+        }
+    )
+
+
+def _pass_offsets(
+    dataset: Any, actors: Actors, config: StudyConfig, seed: Any
+) -> dict[str, tuple[float, float]]:
+    """Each human's preferred pass point relative to what a twin without one releases at.
+
+    A human's pass goal is the centre of the pass set plus their offset plus scatter; the
+    hand releases near, not at, the goal (it stops within the arrival tolerance, along its
+    approach). That approach bias is read off one twin study with every offset 0: the
+    offset is the participant's mean release position minus the twins' mean release
+    position from the same side, averaged over the sides they passed from.
+    """
+    observed = _releases(dataset)
+    humans = [p for p, a in actors.participants.items() if a.kind == "human"]
+    observed = observed[observed["participant_id"].isin(humans)]
+    counts = observed.groupby("participant_id").size()
+    fit = counts.index[counts >= MIN_PASSES].tolist()
+    if not fit:
+        return {}
+    from papa_analysis.simulate import twin_study
+
+    twin = twin_study(study_design(dataset), actors, seed, config=config)
+    baseline = _releases(twin).groupby("side")[["x", "y"]].mean()
+    out = {}
+    for pid in fit:
+        mine = observed[(observed["participant_id"] == pid) & observed["side"].isin(baseline.index)]
+        if mine.empty:
+            continue
+        dev = mine[["x", "y"]].to_numpy() - baseline.loc[mine["side"]].to_numpy()
+        out[pid] = (float(dev[:, 0].mean()), float(dev[:, 1].mean()))
+    return out
 
 
 def _conditions(dataset: Any) -> dict[str, str]:

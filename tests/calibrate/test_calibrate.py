@@ -8,6 +8,7 @@ import pandas as pd
 import pytest
 
 from papa_analysis.calibrate import calibrate
+from papa_analysis.calibrate.calibrate import MIN_PASSES, _releases
 from papa_analysis.cli import main
 from papa_analysis.errors import InputError
 from papa_analysis.fit import FitWarning, fit_movement
@@ -55,6 +56,11 @@ def test_every_participant_gets_their_fitted_movements(tiny_study, calibrated):
         assert 1.3 - 0.5 <= twin.decision.sigma_s <= 1.6 + 0.5
         assert 2.0 <= twin.decision.delta_s <= 8.0
     assert actors.population.n_participants == int((people["kind"] == "human").sum())
+    # a pass offset for whoever passed often enough to show one
+    passes = _releases(tiny_study)["participant_id"].value_counts()
+    for pid, twin in actors.participants.items():
+        estimated = twin.kind == "human" and passes.get(pid, 0) >= MIN_PASSES
+        assert (twin.pass_offset_m != (0.0, 0.0)) == estimated, pid
     # a value put at its grid's bound is said to be
     sigma = actors.participants["hhi01-p1"].decision.sigma_pickup
     clipped = any("sigma = " in m and "outside its calibration grid" in m for m in messages)
