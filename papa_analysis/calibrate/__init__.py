@@ -12,8 +12,16 @@ This package sits above the analyses, the report and the simulator, and imports 
 none of them imports it. ``docs/fitting.md`` (Calibration) describes the loop.
 """
 
-from papa_analysis.calibrate.calibrate import calibrate
+from papa_analysis.calibrate.calibrate import calibrate, population_twins
 from papa_analysis.calibrate.check import CHECK_COLUMNS, ModelCheck, check_model, compare
 from papa_analysis.calibrate.plot import plot_check
 
-__all__ = ["CHECK_COLUMNS", "ModelCheck", "calibrate", "check_model", "compare", "plot_check"]
+__all__ = [
+    "CHECK_COLUMNS",
+    "ModelCheck",
+    "calibrate",
+    "check_model",
+    "compare",
+    "plot_check",
+    "population_twins",
+]

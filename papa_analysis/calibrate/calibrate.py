@@ -144,7 +144,7 @@ def calibrate(
             else pd.DataFrame(columns=["participant_id", "parameter", "estimate"])
         )
     values = movement.pivot(index="participant_id", columns="parameter", values="estimate")
-    values = _fill_missing(values, humans)
+    values = _fill_missing(values, humans, config)
     centre = _decision_centre(config)
     shifts: dict[str, float] = {}
     if decisions and humans:
@@ -170,13 +170,61 @@ def calibrate(
     return Actors.of(twins, source=dataset.meta.name)
 
 
-def _fill_missing(values: pd.DataFrame, humans: list[str]) -> pd.DataFrame:
-    """Every human and movement parameter: a gap gets the mean of those fitted."""
-    default = {
-        **{k: getattr(StudyConfig().papa.movement, k) for k in _MOVEMENT},
-        **{k: getattr(StudyConfig().population.noise, k) for k in _NOISE},
-        "reaction_delay_s": StudyConfig().population.reaction_delay_s[0],
+def population_twins(dataset: Any, *, config: StudyConfig | None = None) -> Actors:
+    """The uncalibrated baseline: every human the population centre, with their own body.
+
+    What the simulator assumes of a person before calibration: PAPA's movement gains, the
+    population's noise, mean reaction delay and decision parameters (PAPA's plus the
+    population's ``sigma_s`` offset, no condition shift), no pass offset; agents are PAPA.
+    Set against :func:`calibrate` in the report's model check (before and after).
+
+    Parameters
+    ----------
+    dataset : papa_analysis.io.Dataset
+        The study (its participants table).
+    config : StudyConfig, optional
+        PAPA and the population (default :class:`StudyConfig`).
+
+    Returns
+    -------
+    Actors
+
+    Examples
+    --------
+    >>> from papa_analysis.io import load_dataset
+    >>> base = population_twins(load_dataset("tests/data/example-dataset", frames=False))
+    >>> base.participants["P01"].movement == StudyConfig().papa.movement
+    True
+    """
+    require_dataset(dataset, "population_twins: dataset")
+    config = StudyConfig() if config is None else config
+    if not isinstance(config, StudyConfig):
+        raise InputError(
+            f"population_twins: config must be a StudyConfig, got {type(config).__name__}"
+        )
+    people = dataset.participants.astype({"participant_id": str, "kind": str})
+    centre = pd.Series(_defaults(config))
+    twins: dict[str, ActorParams] = {}
+    for row in people.itertuples(index=False):
+        body = _body(row, config)
+        if row.kind != "human":
+            twins[row.participant_id] = replace(config.papa, kind=str(row.kind), **body)
+        else:
+            twins[row.participant_id] = _human(centre, _decision_centre(config), body, config)
+    return Actors.of(twins, source=f"{dataset.meta.name} (population centre)")
+
+
+def _defaults(config: StudyConfig) -> dict[str, float]:
+    return {
+        **{k: getattr(config.papa.movement, k) for k in _MOVEMENT},
+        **{k: getattr(config.population.noise, k) for k in _NOISE},
+        "reaction_delay_s": config.population.reaction_delay_s[0],
     }
+
+
+def _fill_missing(values: pd.DataFrame, humans: list[str], config: StudyConfig) -> pd.DataFrame:
+    """Every human and movement parameter: a gap gets the mean of those fitted."""
+    default = _defaults(config)
     values = values.reindex(index=humans, columns=list(default))
     gaps: list[str] = []
     for name, fallback in default.items():

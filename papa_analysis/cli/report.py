@@ -29,6 +29,20 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "same seed and simulator source)",
     )
     parser.add_argument(
+        "--actors",
+        default=None,
+        metavar="TOML",
+        help="add the model check: every statistic against twin studies of this actors file "
+        "(papa calibrate), before and after calibration (docs/fitting.md)",
+    )
+    parser.add_argument(
+        "--check-replicates",
+        type=int,
+        default=20,
+        metavar="R",
+        help="with --actors: twin studies per check (default 20; twice as many are simulated)",
+    )
+    parser.add_argument(
         "--pdf",
         action="store_true",
         help="also print the report to report.pdf beside index.html (A4, the print "
@@ -42,13 +56,28 @@ def run(args: argparse.Namespace) -> int:
     from papa_analysis.parallel import open_executor
     from papa_analysis.report.study import ensure_default_study, report_dataset
 
+    extra = []
+    if args.actors is not None:
+        from papa_analysis.calibrate.section import model_check_stage
+        from papa_analysis.simulate import read_actors
+
+        extra.append(
+            model_check_stage(
+                read_actors(args.actors), replicates=args.check_replicates, random_state=args.seed
+            )
+        )
     with open_executor(args.scheduler) as executor:
         engine = {"jobs": args.jobs, "executor": executor}
         if args.simulate_default:
             made = ensure_default_study(args.data, random_state=args.seed, **engine)
             print(f"{'simulated' if made else 'reusing cached'} default study in {args.data}")
         result = report_dataset(
-            args.data, args.out, random_state=args.seed, progress=True, **engine
+            args.data,
+            args.out,
+            random_state=args.seed,
+            progress=True,
+            extra_stages=extra,
+            **engine,
         )
     index = Path(result.out) / "index.html"
     print(f"report written to {index}")

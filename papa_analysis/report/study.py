@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -34,6 +35,7 @@ def report_dataset(
     jobs: int | None = 1,
     executor: Any = None,
     progress: bool = False,
+    extra_stages: Sequence[Stage] = (),
 ) -> ReportResult:
     """Load the dataset folder ``data`` and write its report.
 
@@ -65,6 +67,10 @@ def report_dataset(
         (:func:`papa_analysis.parallel.open_executor`); results are the same.
     progress : bool, default False
         Progress bar per stage.
+    extra_stages : sequence of Stage, optional
+        Sections after the study's own (e.g. the model check of
+        :func:`papa_analysis.calibrate.section.model_check_stage`, which the report does
+        not import); ``ctx.options["data"]`` gives them the dataset folder.
 
     Returns
     -------
@@ -88,7 +94,7 @@ def report_dataset(
     return build_report(
         dataset,
         target,
-        STAGES,
+        [*STAGES, *extra_stages],
         context=ctx,
         dataset_path=data,
         progress=progress,
