@@ -38,7 +38,7 @@ import numpy as np
 import pandas as pd
 
 from papa_analysis.errors import InputError, NotIdentifiableError
-from papa_analysis.fit.fit import FitWarning
+from papa_analysis.fit import FitWarning, fit_movement
 from papa_analysis.inputs import RandomState, check_integer, require_dataset
 from papa_analysis.parallel import spawn_seeds
 from papa_analysis.simulate import Actors, StudyConfig, study_design
@@ -114,8 +114,6 @@ def calibrate(
     >>> sorted(actors.participants), actors.source
     (['hhi01-p1', 'hhi01-p2'], 'simulated-study')
     """
-    from papa_analysis.fit import fit_movement
-
     require_dataset(dataset, "calibrate: dataset")
     config = StudyConfig() if config is None else config
     if not isinstance(config, StudyConfig):
@@ -152,7 +150,7 @@ def calibrate(
             _agent_scale(dataset, config, calibration_studies, pickup_seed, pass_seed, jobs,
                          executor, progress)
         )  # fmt: skip
-        shifts = _condition_shifts(dataset, config)
+        shifts = _condition_shifts(dataset)
     condition = _conditions(dataset)
     twins: dict[str, ActorParams] = {}
     for row in people.itertuples(index=False):
@@ -306,7 +304,7 @@ def _agent_scale(
     return out
 
 
-def _condition_shifts(dataset: Any, config: StudyConfig) -> dict[str, float]:
+def _condition_shifts(dataset: Any) -> dict[str, float]:
     """Each condition's trial-level sigma_s of human holders minus that of the HHI ones."""
     from papa_analysis.decisions.datasets import decision_table
     from papa_analysis.fit import fit_pass
