@@ -161,7 +161,7 @@ def calibrate(
             continue
         decision = {**centre, "sigma_s": centre["sigma_s"] + shifts.get(condition.get(pid), 0.0)}
         twins[pid] = _human(values.loc[pid], decision, body, config)
-    offsets = _pass_offsets(dataset, Actors.of(twins), config, offset_seed)
+    offsets = _pass_offsets(dataset, Actors.of(twins), config, offset_seed, jobs, executor)
     twins = {
         pid: replace(a, pass_offset_m=offsets.get(pid, (0.0, 0.0))) for pid, a in twins.items()
     }
@@ -360,7 +360,7 @@ def _releases(dataset: Any) -> pd.DataFrame:
 
 
 def _pass_offsets(
-    dataset: Any, actors: Actors, config: StudyConfig, seed: Any
+    dataset: Any, actors: Actors, config: StudyConfig, seed: Any, jobs: int | None, executor: Any
 ) -> dict[str, tuple[float, float]]:
     """Each human's preferred pass point relative to what a twin without one releases at.
 
@@ -379,7 +379,9 @@ def _pass_offsets(
         return {}
     from papa_analysis.simulate import twin_study
 
-    twin = twin_study(study_design(dataset), actors, seed, config=config)
+    twin = twin_study(
+        study_design(dataset), actors, seed, config=config, jobs=jobs, executor=executor
+    )
     baseline = _releases(twin).groupby("side")[["x", "y"]].mean()
     out = {}
     for pid in fit:
