@@ -29,6 +29,7 @@ import pandas as pd
 from papa_analysis.coverage import warn_left_out
 from papa_analysis.errors import InputError
 from papa_analysis.fit.movement_heading import (
+    MIN_DISTANCE_M,
     HeadingStats,
     fit_heading,
     heading_stats,
@@ -81,6 +82,13 @@ COLUMNS: tuple[str, ...] = (
 MIN_SEGMENTS: int = 10
 #: A movement ending this close to its side's rest position returns to rest (m).
 REST_RADIUS_M: float = 0.06
+#: Heading rows of a movement to an ``"arrival"`` goal are used only this far from it (m).
+#: Such a goal is placed from where the hand stopped and is off by about 6 mm (up to 2 cm
+#: when the hand circled the goal before stopping); near the goal that turns the bearing,
+#: and so the heading error, by a few tenths of a radian in the direction the hand went,
+#: which biased ``b_g`` by about -11 % and ``k_g`` upwards. At 0.3 m the bearing error is
+#: below about 0.05 rad (``docs/fitting.md``).
+ARRIVAL_MIN_DISTANCE_M: float = 0.3
 #: Default bootstrap replicates.
 N_BOOT: int = 200
 #: The model's defaults, where the fit fixes a parameter it cannot separate.
@@ -247,8 +255,9 @@ def _collect(moves: Movements, pid: str, geometry: Any) -> _Participant:
     goals = mine[["goal_x", "goal_y"]].to_numpy(dtype=float)
     owner = np.arange(rows.size)
     speed = speed_stats(t, x, y, goals)
-    heading = heading_stats(t, x, y, goals, DEFAULT.c1, DEFAULT.c2)
     to_disc = kind == "disc"
+    near = np.where(to_disc, MIN_DISTANCE_M, ARRIVAL_MIN_DISTANCE_M)
+    heading = heading_stats(t, x, y, goals, DEFAULT.c1, DEFAULT.c2, near)
     event = mine["event_time"].to_numpy(dtype=float)
     timed = to_disc & np.isfinite(event)
     delays = np.array([_onset(t[j], x[j], y[j]) for j in np.flatnonzero(timed)]) - event[timed]

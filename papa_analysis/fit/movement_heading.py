@@ -14,7 +14,10 @@ more). The fit is two-stage least squares with instruments from *before* the win
 the rate of the chord two before and the stiffness terms of the two chords before — which
 the window's noise cannot reach. Only chords faster than :data:`MIN_SPEED_MPS` and farther
 than :data:`MIN_DISTANCE_M` from the goal are used (the heading of a slow hand, and the
-bearing of a goal a few centimetres away, are poorly determined).
+bearing of a goal a few centimetres away, are poorly determined); a caller whose goal is
+known only to within a few millimetres asks for a larger distance per movement
+(``min_distance`` of :func:`heading_stats`), since a misplaced goal turns the bearing by
+its offset over the distance.
 
 The heading diffusion ``D`` follows from the residual variance: a residual is a fixed
 linear function of the noise in its window, so ``E[u^2] = kappa D^2``, where ``kappa``
@@ -94,13 +97,19 @@ class HeadingStats:
 
 
 def heading_rows(
-    t: np.ndarray, x: np.ndarray, y: np.ndarray, goal: tuple[float, float], c1: float, c2: float
+    t: np.ndarray,
+    x: np.ndarray,
+    y: np.ndarray,
+    goal: tuple[float, float],
+    c1: float,
+    c2: float,
+    min_distance: float = MIN_DISTANCE_M,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Accelerations ``a``, regressors ``X``, instruments ``Z``, speeds and stiffness
     factors ``exp(-c1 d) + c2`` of the rows of one path.
 
     ``t, x, y`` are the samples of a movement (or of a simulated path); rows that fail the
-    speed or distance conditions are left out.
+    speed condition or lie closer than ``min_distance`` to the goal are left out.
     """
     t, x, y = t[::STRIDE], x[::STRIDE], y[::STRIDE]
     if t.size < 7:
@@ -122,7 +131,7 @@ def heading_rows(
     rate = (phi[j + 1] - phi[j - 1]) / (mid[j + 1] - mid[j - 1])
     lagged_rate = (phi[j - 2] - phi[j - 3]) / (mid[j - 2] - mid[j - 3])
     slowest = np.minimum.reduce([speed[j - 3], speed[j - 2], speed[j - 1], speed[j], speed[j + 1]])
-    keep = (d[j] > MIN_DISTANCE_M) & (slowest > MIN_SPEED_MPS)
+    keep = (d[j] > min_distance) & (slowest > MIN_SPEED_MPS)
     xmat = np.column_stack([-rate, -stiff[j]])
     zmat = np.column_stack([lagged_rate, stiff[j - 2], stiff[j - 3]])
     return a[keep], xmat[keep], zmat[keep], speed[j][keep], factor[j][keep]
@@ -135,8 +144,13 @@ def heading_stats(
     goals: np.ndarray,
     c1: float,
     c2: float,
+    min_distance: np.ndarray | None = None,
 ) -> HeadingStats:
-    """:class:`HeadingStats` of movements given by samples and goals ``(n, 2)``."""
+    """:class:`HeadingStats` of movements given by samples and goals ``(n, 2)``.
+
+    ``min_distance`` (m, one per movement; default :data:`MIN_DISTANCE_M`) leaves out the
+    rows closer than that to the goal.
+    """
     n = len(t)
     zz, zx, za = np.zeros((n, 3, 3)), np.zeros((n, 3, 2)), np.zeros((n, 3))
     xx, xa, aa = np.zeros((n, 2, 2)), np.zeros((n, 2)), np.zeros(n)
@@ -146,7 +160,9 @@ def heading_stats(
     for k in range(n):
         # from the first moving sample: the first chord of a movement has no heading yet
         tt, xx_, yy = t[k][1:], x[k][1:], y[k][1:]
-        a, xm, zm, v, factor = heading_rows(tt, xx_, yy, (goals[k, 0], goals[k, 1]), c1, c2)
+        near = MIN_DISTANCE_M if min_distance is None else float(min_distance[k])
+        goal = (goals[k, 0], goals[k, 1])
+        a, xm, zm, v, factor = heading_rows(tt, xx_, yy, goal, c1, c2, near)
         rows[k] = a.size
         if not a.size:
             continue
