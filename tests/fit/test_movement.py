@@ -53,7 +53,9 @@ def _truth(study, pid: str, parameter: str) -> float:
 
 def _median_error(study, fitted, parameters) -> pd.Series:
     rows = fitted[fitted["parameter"].isin(parameters)]
-    truth = [_truth(study, p, q) for p, q in zip(rows["participant_id"], rows["parameter"])]
+    truth = [
+        _truth(study, p, q) for p, q in zip(rows["participant_id"], rows["parameter"], strict=True)
+    ]
     error = (rows["estimate"] / np.array(truth) - 1.0).abs()
     return error.groupby(rows["parameter"].to_numpy()).median()
 
@@ -87,7 +89,10 @@ def test_noise_and_delay_recovered(study, fitted):
 def test_intervals_cover_most_true_gains(study, fitted):
     rows = fitted[fitted["parameter"].isin(GAINS + NOISE)]
     truth = np.array(
-        [_truth(study, p, q) for p, q in zip(rows["participant_id"], rows["parameter"])]
+        [
+            _truth(study, p, q)
+            for p, q in zip(rows["participant_id"], rows["parameter"], strict=True)
+        ]
     )
     inside = (rows["ci_low"].to_numpy() <= truth) & (truth <= rows["ci_high"].to_numpy())
     assert inside.mean() >= 0.6
@@ -120,10 +125,10 @@ def test_goals_of_movements(study):
     assert set(table["goal_kind"]) == {"disc", "arrival"}
     to_disc = table[table["goal_kind"] == "disc"]
     trials = study.trials
-    goals = list(zip(to_disc["goal_x"].round(6), to_disc["goal_y"].round(6)))
+    goals = list(zip(to_disc["goal_x"].round(6), to_disc["goal_y"].round(6), strict=True))
     # a pick-up's disc lies where it appeared, a receive's where the coactor released it
-    appeared = set(zip(trials["disc_x"].round(6), trials["disc_y"].round(6)))
-    released = set(zip(trials["release_x"].round(6), trials["release_y"].round(6)))
+    appeared = set(zip(trials["disc_x"].round(6), trials["disc_y"].round(6), strict=True))
+    released = set(zip(trials["release_x"].round(6), trials["release_y"].round(6), strict=True))
     assert set(goals) <= appeared | released
     # a reach to a disc that appeared while the hand stood still starts after its appearance
     # (in the other reaches the hand was still returning to rest when the disc appeared)
@@ -157,5 +162,5 @@ def test_bad_options_are_named(study, kwargs, message):
 
 
 def test_not_a_dataset():
-    with pytest.raises(InputError, match="fit_movement: dataset: expected a papa_analysis.io"):
+    with pytest.raises(InputError, match=r"fit_movement: dataset: expected a papa_analysis\.io"):
         fit_movement(pd.DataFrame())
