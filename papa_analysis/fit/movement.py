@@ -6,9 +6,13 @@ participant, with percentile intervals from a bootstrap over movements:
 
 - ``v_max_mps, k_v, b_v`` and ``vmax_cv``: equation (2), from the speed profiles
   (:mod:`papa_analysis.fit.movement_speed`);
-- ``k_g, b_g, c1`` and ``heading_diffusion``: equation (1), from the heading
-  (:mod:`papa_analysis.fit.movement_heading`); ``c2`` is not identifiable beside ``k_g``
-  and ``c1`` from the task's distances and is reported at the model's value, flagged
+- ``k_g, b_g`` and ``heading_diffusion``: equation (1), from the heading
+  (:mod:`papa_analysis.fit.movement_heading`), on the movements to the disc and to a
+  target (whose goals are known exactly) and on the parts of the other movements farther
+  than :data:`ARRIVAL_MIN_DISTANCE_M` from their inferred goals; ``c1`` and ``c2`` are
+  not identifiable beside ``k_g`` from the task's distances (over 0.05-1 m the factor
+  ``exp(-c1 d) + c2`` is nearly linear in ``d``, and even its slope is not determined by a
+  participant's movements) and are reported at the model's values, flagged
   ``fitted = False``;
 - ``heading_start_sd_rad``: the aiming error at the start of movements to the disc;
 - ``reaction_delay_s`` and ``reaction_delay_sd_s``: from the disc's appearance (or the
@@ -82,13 +86,13 @@ COLUMNS: tuple[str, ...] = (
 MIN_SEGMENTS: int = 10
 #: A movement ending this close to its side's rest position returns to rest (m).
 REST_RADIUS_M: float = 0.06
-#: Heading rows of a movement to an ``"arrival"`` goal are used only this far from it (m).
-#: Such a goal is placed from where the hand stopped and is off by about 6 mm (up to 2 cm
-#: when the hand circled the goal before stopping); near the goal that turns the bearing,
-#: and so the heading error, by a few tenths of a radian in the direction the hand went,
-#: which biased ``b_g`` by about -11 % and ``k_g`` upwards. At 0.3 m the bearing error is
-#: below about 0.05 rad (``docs/fitting.md``).
-ARRIVAL_MIN_DISTANCE_M: float = 0.3
+#: Heading rows of a movement to an ``"arrival"`` goal (rest, pass point) are used only
+#: this far from it (m). Such a goal is placed from where the hand stopped and is off by
+#: about 6 mm (up to 2 cm when the hand circled the goal before stopping); near the goal
+#: that turns the bearing, and so the heading error, by tenths of a radian in the direction
+#: the hand went, which biased ``b_g`` by about -11 % and ``k_g`` upwards. Beyond 0.5 m the
+#: bearing error is below about 0.03 rad (``docs/fitting.md``).
+ARRIVAL_MIN_DISTANCE_M: float = 0.5
 #: Default bootstrap replicates.
 N_BOOT: int = 200
 #: The model's defaults, where the fit fixes a parameter it cannot separate.
@@ -256,14 +260,14 @@ def _collect(moves: Movements, pid: str, geometry: Any) -> _Participant:
     owner = np.arange(rows.size)
     speed = speed_stats(t, x, y, goals)
     to_disc = kind == "disc"
-    near = np.where(to_disc, MIN_DISTANCE_M, ARRIVAL_MIN_DISTANCE_M)
-    heading = heading_stats(t, x, y, goals, DEFAULT.c1, DEFAULT.c2, near)
+    closest = np.where(kind == "arrival", ARRIVAL_MIN_DISTANCE_M, MIN_DISTANCE_M)
+    heading = heading_stats(t, x, y, goals, DEFAULT.c1, DEFAULT.c2, closest)
     event = mine["event_time"].to_numpy(dtype=float)
     timed = to_disc & np.isfinite(event)
     delays = np.array([_onset(t[j], x[j], y[j]) for j in np.flatnonzero(timed)]) - event[timed]
     start_errors = np.array([_start_error(x[j], y[j], *goals[j]) for j in np.flatnonzero(to_disc)])
     rest = np.array([geometry.rest(s) for s in mine["side"]], dtype=float).reshape(-1, 2)
-    near = (~to_disc) & (np.hypot(*(goals - rest).T) <= REST_RADIUS_M)
+    near = (kind == "arrival") & (np.hypot(*(goals - rest).T) <= REST_RADIUS_M)
     offsets = np.empty((0, 2))
     rest_owner = np.empty(0, dtype=np.int64)
     if near.any():

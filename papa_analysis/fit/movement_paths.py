@@ -7,9 +7,14 @@ moves faster than :data:`STILL_SPEED_MPS`. Its goal is
 
 - ``"disc"``: the disc, when the movement ends in this hand's pick-up (or receive) of it —
   the disc's own position, known exactly, where the hand stops on contact;
-- ``"arrival"``: otherwise (target, pass point, rest), the point one arrival tolerance
-  beyond where the hand stopped, along its last direction of motion: the model's hand stops
-  as soon as it is within that tolerance of its goal.
+- ``"target"``: when the movement ends in this hand's placement of the disc, the point that
+  puts the disc on the centre of its target: the target minus the disc's offset from the
+  hand while held (the model's hand steers there, and a human aims the disc at the target),
+  known exactly;
+- ``"arrival"``: otherwise (pass point, rest), the point one arrival tolerance beyond where
+  the hand stopped, along its last direction of motion: the model's hand stops as soon as it
+  is within that tolerance of its goal. This goal is off by several millimetres (more when
+  the hand circled it), so its users leave out the last part of such movements.
 
 A movement also records the trial event that may have started it (the disc's appearance
 or the coactor's release, with the hand still since then), for the reaction delay.
@@ -58,10 +63,10 @@ class Movements:
     ----------
     table : pandas.DataFrame
         One row per movement (:data:`MOVEMENT_COLUMNS`): who, where, ``goal_kind``
-        (``"disc"`` or ``"arrival"``), the goal ``goal_x, goal_y`` (m), ``t_start`` (last
-        still sample) and ``t_end`` (first still sample), ``event_time`` (the trial event
-        that may have triggered it, NaN if none) and its samples ``start:stop`` in the
-        arrays below.
+        (``"disc"``, ``"target"`` or ``"arrival"``), the goal ``goal_x, goal_y`` (m),
+        ``t_start`` (last still sample) and ``t_end`` (first still sample), ``event_time``
+        (the trial event that may have triggered it, NaN if none) and its samples
+        ``start:stop`` in the arrays below.
     t, x, y : numpy.ndarray
         Concatenated samples of all movements (s, m).
     """
@@ -104,6 +109,12 @@ def hand_movements(
     Movements
     """
     events = trial_events(dataset)
+    if "color" not in events.columns:
+        # events derived from the frames carry no colours: take them from the trials
+        keys = ["session_id", "block", "trial"]
+        colors = dataset.trials[[*keys, "color"]].astype({"session_id": "string"})
+        events = events.astype({"session_id": "string"}).merge(colors, on=keys, how="left")
+    targets = dataset.geometry.targets
     frames = dataset.frames
     point = frames["point"].astype("string")
     frames = frames.assign(point=point, session_id=frames["session_id"].astype("string"))
@@ -132,7 +143,9 @@ def hand_movements(
                 continue
             t, x, y = _track(fr[fr["point"] == f"hand_{side}"])
             for lo, hi, still_since in _runs(t, x, y):
-                row = _describe(t, x, y, lo, hi, side, ev, disc, arrival_tolerance_m, still_since)
+                row = _describe(
+                    t, x, y, lo, hi, side, ev, disc, targets, arrival_tolerance_m, still_since
+                )
                 row.update(
                     participant_id=pid,
                     session_id=key[0],
@@ -192,6 +205,7 @@ def _describe(
     side: str,
     ev: pd.DataFrame,
     disc: tuple[np.ndarray, np.ndarray, np.ndarray],
+    targets: dict[str, tuple[float, float]],
     tolerance: float,
     still_since: float,
 ) -> dict:
@@ -199,15 +213,24 @@ def _describe(
     slack = EVENT_SLACK * float(np.median(np.diff(t[lo:hi])))
     ends_at_disc = False
     for side_col, time_col in (("pickup_side", "pickup_time"), ("receive_side", "receive_time")):
-        if side_col not in ev.columns or time_col not in ev.columns:
-            continue
-        mine = ev[side_col].astype("string").to_numpy(dtype=object, na_value=None) == side
-        times = ev[time_col].to_numpy(dtype=float, na_value=np.nan)[mine]
-        ends_at_disc |= bool(np.any(np.abs(times - t_end) <= slack))
+        ends_at_disc |= _ends_at(ev, side_col, time_col, side, t_end, slack).size > 0
+    placed = _ends_at(ev, "place_side", "place_time", side, t_end, slack)
+    color = None
+    if placed.size and "color" in ev.columns:
+        value = ev["color"].iloc[int(placed[0])]
+        color = value if isinstance(value, str) and value in targets else None
     if ends_at_disc and disc[0].size:
         gx = float(np.interp(t_end, disc[0], disc[1]))
         gy = float(np.interp(t_end, disc[0], disc[2]))
         kind = "disc"
+    elif color is not None and disc[0].size:
+        # the disc's offset from the hand halfway through the carry (after the placement the
+        # disc stays where it touched the target while the hand may still move)
+        mid = (lo + hi - 1) // 2
+        ox = float(np.interp(t[mid], disc[0], disc[1])) - x[mid]
+        oy = float(np.interp(t[mid], disc[0], disc[2])) - y[mid]
+        gx, gy = targets[color][0] - ox, targets[color][1] - oy
+        kind = "target"
     else:
         ux, uy = x[hi - 1] - x[hi - 2], y[hi - 1] - y[hi - 2]
         norm = float(np.hypot(ux, uy))
@@ -222,6 +245,17 @@ def _describe(
         "t_end": t_end,
         "event_time": _trigger(float(t[lo + 1]), still_since, side, ev),
     }
+
+
+def _ends_at(
+    ev: pd.DataFrame, side_col: str, time_col: str, side: str, t_end: float, slack: float
+) -> np.ndarray:
+    """Rows of ``ev`` whose event of this side lies within ``slack`` of ``t_end``."""
+    if side_col not in ev.columns or time_col not in ev.columns:
+        return np.empty(0, dtype=np.int64)
+    mine = ev[side_col].astype("string").to_numpy(dtype=object, na_value=None) == side
+    times = ev[time_col].to_numpy(dtype=float, na_value=np.nan)
+    return np.flatnonzero(mine & (np.abs(times - t_end) <= slack))
 
 
 def _trigger(t_onset: float, still_since: float, side: str, ev: pd.DataFrame) -> float:

@@ -122,7 +122,14 @@ def test_continuous_time_gains_are_the_euler_ones_stretched(study, fitted):
 def test_goals_of_movements(study):
     moves = hand_movements(study, ["hhi01-p1"], 0.02)
     table = moves.table
-    assert set(table["goal_kind"]) == {"disc", "arrival"}
+    assert set(table["goal_kind"]) == {"disc", "target", "arrival"}
+    # a placement's goal puts the disc on its target: the hand stopped within the arrival
+    # tolerance of it (the model's stopping rule)
+    gaps = []
+    for r in np.flatnonzero((table["goal_kind"] == "target").to_numpy()):
+        _, x, y = moves.samples(int(r))
+        gaps.append(np.hypot(x[-1] - table["goal_x"].iat[r], y[-1] - table["goal_y"].iat[r]))
+    assert len(gaps) >= 10 and max(gaps) <= 0.02 + 1e-9
     to_disc = table[table["goal_kind"] == "disc"]
     trials = study.trials
     goals = list(zip(to_disc["goal_x"].round(6), to_disc["goal_y"].round(6), strict=True))
