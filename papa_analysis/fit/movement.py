@@ -16,7 +16,8 @@ participant, with percentile intervals from a bootstrap over movements:
   ``fitted = False``;
 - ``heading_start_sd_rad``: the aiming error at the start of movements to the disc;
 - ``reaction_delay_s`` and ``reaction_delay_sd_s``: from the disc's appearance (or the
-  coactor's release) to the onset of a still hand's movement to the disc;
+  coactor's release) to the onset of a still hand's movement to the disc, on the reaches
+  whose hand was clearly nearer the disc than the coactor's (:data:`CLEAR_ADVANTAGE`);
 - ``rest_aim_sd_m``: the scatter of where the hand returns to around its rest position.
 
 ``docs/fitting.md`` gives the estimators, their assumptions and a recovery table.
@@ -93,6 +94,16 @@ REST_RADIUS_M: float = 0.06
 #: the hand went, which biased ``b_g`` by about -11 % and ``k_g`` upwards. Beyond 0.5 m the
 #: bearing error is below about 0.03 rad (``docs/fitting.md``).
 ARRIVAL_MIN_DISTANCE_M: float = 0.5
+#: Reaction delays are measured only on reaches to the disc whose hand was at least this
+#: much nearer to it than the coactor's, in arm lengths (``d_c / R_c - d_i / R_i``). In a
+#: close call the time from the event to the onset includes the decision's own time (the
+#: PAPA drive ``2.8 (d_i / R_i - d_c / R_c)`` lies in or near the bistable band, and
+#: drive noise and urgency decide when it tips), which made the delays' SD 18 % too large;
+#: beyond 0.5 the drive is below -1.4, far past the band, and the delays are the reaction
+#: alone (``docs/fitting.md``).
+CLEAR_ADVANTAGE: float = 0.5
+#: Delays farther than this many robust SDs from their median are left out.
+OUTLIER_MADS: float = 4.0
 #: Default bootstrap replicates.
 N_BOOT: int = 200
 #: The model's defaults, where the fit fixes a parameter it cannot separate.
@@ -198,7 +209,8 @@ def fit_movement(
         else 1.0 / check_positive(update_rate_hz, "fit_movement: update_rate_hz")
     )
     moves = hand_movements(dataset, people, MovementParams().arrival_tolerance_m)
-    data = [_collect(moves, pid, dataset.geometry) for pid in people]
+    arms = _arm_lengths(dataset)
+    data = [_collect(moves, pid, dataset.geometry, arms) for pid in people]
     seeds = spawn_seeds(random_state, len(people))
     work = [(d, n_boot, ci_level, s, dt) for d, s in zip(data, seeds, strict=True)]
     parts = parallel_map(
@@ -249,7 +261,18 @@ def _participants(dataset: Any, participants: list[str] | None) -> list[str]:
     return list(dict.fromkeys(str(p) for p in participants))
 
 
-def _collect(moves: Movements, pid: str, geometry: Any) -> _Participant:
+def _arm_lengths(dataset: Any) -> dict[str, float]:
+    table = dataset.participants
+    return dict(
+        zip(
+            table["participant_id"].astype("string").tolist(),
+            table["arm_length_m"].to_numpy(dtype=float, na_value=np.nan),
+            strict=True,
+        )
+    )
+
+
+def _collect(moves: Movements, pid: str, geometry: Any, arms: dict[str, float]) -> _Participant:
     """One participant's estimator inputs from their movements."""
     table = moves.table
     rows = np.flatnonzero((table["participant_id"] == pid).to_numpy())
@@ -263,7 +286,7 @@ def _collect(moves: Movements, pid: str, geometry: Any) -> _Participant:
     closest = np.where(kind == "arrival", ARRIVAL_MIN_DISTANCE_M, MIN_DISTANCE_M)
     heading = heading_stats(t, x, y, goals, DEFAULT.c1, DEFAULT.c2, closest)
     event = mine["event_time"].to_numpy(dtype=float)
-    timed = to_disc & np.isfinite(event)
+    timed = to_disc & np.isfinite(event) & (_advantage(mine, x, y, arms) >= CLEAR_ADVANTAGE)
     delays = np.array([_onset(t[j], x[j], y[j]) for j in np.flatnonzero(timed)]) - event[timed]
     start_errors = np.array([_start_error(x[j], y[j], *goals[j]) for j in np.flatnonzero(to_disc)])
     rest = np.array([geometry.rest(s) for s in mine["side"]], dtype=float).reshape(-1, 2)
@@ -290,6 +313,20 @@ def _collect(moves: Movements, pid: str, geometry: Any) -> _Participant:
         rest_offsets=offsets,
         rest_owner=rest_owner,
     )
+
+
+def _advantage(
+    mine: pd.DataFrame, x: list[np.ndarray], y: list[np.ndarray], arms: dict[str, float]
+) -> np.ndarray:
+    """How much nearer, in arm lengths, each movement's hand was to its goal than the
+    coactor's hand at the triggering event: ``d_c / R_c - d_i / R_i`` (+inf without a
+    tracked coactor hand: nobody to compete with)."""
+    own = np.array([arms.get(str(pid), np.nan) for pid in mine["participant_id"]])
+    other = np.array([arms.get(str(pid), np.nan) for pid in mine["coactor_id"]])
+    start = np.array([np.hypot(gx - xs[0], gy - ys[0]) for xs, ys, gx, gy in zip(
+        x, y, mine["goal_x"], mine["goal_y"], strict=True)])  # fmt: skip
+    coactor = mine["coactor_distance"].to_numpy(dtype=float)
+    return np.where(np.isfinite(coactor), coactor / other - start / own, np.inf)
 
 
 def _onset(t: np.ndarray, x: np.ndarray, y: np.ndarray) -> float:
@@ -330,9 +367,13 @@ def _estimates(
         out.update(_heading(d.heading.take(rows), fit.used, dt, kappa))
     delays = d.delays[_rows(d.delay_owner, counts)]
     if delays.size >= MIN_SEGMENTS:
-        q10, q50 = np.quantile(delays, [0.1, 0.5])
-        out["reaction_delay_s"] = (float(q50), delays.size)
-        out["reaction_delay_sd_s"] = (float((q50 - q10) / 1.2816), delays.size)
+        # clear-cut reaches only (see CLEAR_ADVANTAGE): the delays are then close to normal,
+        # so mean and SD, with gross outliers (a missed onset) left out
+        mid = np.median(delays)
+        spread = 1.4826 * np.median(np.abs(delays - mid))
+        kept = delays[np.abs(delays - mid) <= OUTLIER_MADS * spread] if spread > 0 else delays
+        out["reaction_delay_s"] = (float(np.mean(kept)), delays.size)
+        out["reaction_delay_sd_s"] = (float(np.std(kept, ddof=1)), delays.size)
     errors = d.start_errors[_rows(d.start_owner, counts)]
     if errors.size >= MIN_SEGMENTS:
         out["heading_start_sd_rad"] = (float(1.4826 * np.median(np.abs(errors))), errors.size)

@@ -17,7 +17,9 @@ moves faster than :data:`STILL_SPEED_MPS`. Its goal is
   the hand circled it), so its users leave out the last part of such movements.
 
 A movement also records the trial event that may have started it (the disc's appearance
-or the coactor's release, with the hand still since then), for the reaction delay.
+or the coactor's release, with the hand still since then), for the reaction delay, and who
+the coactor was and how far the coactor's hand was from this movement's goal at that event
+(to tell a clear-cut decision to move from a close call).
 """
 
 from __future__ import annotations
@@ -50,6 +52,8 @@ MOVEMENT_COLUMNS: tuple[str, ...] = (
     "t_start",
     "t_end",
     "event_time",
+    "coactor_id",
+    "coactor_distance",
     "start",
     "stop",
 )
@@ -65,8 +69,10 @@ class Movements:
         One row per movement (:data:`MOVEMENT_COLUMNS`): who, where, ``goal_kind``
         (``"disc"``, ``"target"`` or ``"arrival"``), the goal ``goal_x, goal_y`` (m),
         ``t_start`` (last still sample) and ``t_end`` (first still sample), ``event_time``
-        (the trial event that may have triggered it, NaN if none) and its samples
-        ``start:stop`` in the arrays below.
+        (the trial event that may have triggered it, NaN if none), ``coactor_id`` (the
+        actor on the other side), ``coactor_distance`` (m: the coactor's hand's distance
+        from the goal at ``event_time``, NaN without an event or a tracked coactor hand)
+        and its samples ``start:stop`` in the arrays below.
     t, x, y : numpy.ndarray
         Concatenated samples of all movements (s, m).
     """
@@ -137,16 +143,22 @@ def hand_movements(
         if fr is None or ev is None:
             continue
         disc = _track(fr[fr["point"] == "disc"])
+        hands = {side: _track(fr[fr["point"] == f"hand_{side}"]) for side in SIDES}
         for side in SIDES:
             pid = str(getattr(blk, f"actor_{side}"))
             if pid not in wanted:
                 continue
-            t, x, y = _track(fr[fr["point"] == f"hand_{side}"])
+            other = SIDES[1 - SIDES.index(side)]
+            t, x, y = hands[side]
             for lo, hi, still_since in _runs(t, x, y):
                 row = _describe(
                     t, x, y, lo, hi, side, ev, disc, targets, arrival_tolerance_m, still_since
                 )
                 row.update(
+                    coactor_id=str(getattr(blk, f"actor_{other}")),
+                    coactor_distance=_distance_at(
+                        hands[other], row["event_time"], row["goal_x"], row["goal_y"]
+                    ),
                     participant_id=pid,
                     session_id=key[0],
                     block=key[1],
@@ -245,6 +257,16 @@ def _describe(
         "t_end": t_end,
         "event_time": _trigger(float(t[lo + 1]), still_since, side, ev),
     }
+
+
+def _distance_at(
+    track: tuple[np.ndarray, np.ndarray, np.ndarray], time: float, gx: float, gy: float
+) -> float:
+    """Distance of a tracked hand from ``(gx, gy)`` at ``time`` (NaN if unknown)."""
+    t, x, y = track
+    if not np.isfinite(time) or t.size == 0 or not t[0] <= time <= t[-1]:
+        return float("nan")
+    return float(np.hypot(np.interp(time, t, x) - gx, np.interp(time, t, y) - gy))
 
 
 def _ends_at(

@@ -1,8 +1,11 @@
 """fit_movement: recovery of simulated humans' movement gains and noise, determinism, inputs.
 
-The study is small (three HHI pairs and one HAI session, one block of 60 trials) and is
-simulated and fitted once per module; the true parameters are the dataset's provenance
-``actors``.
+The study is small (three HHI pairs and one HAI session, one block of the paper's 150
+trials) and is simulated and fitted once per module; the true parameters are the dataset's
+provenance ``actors``. A block of 150 trials gives each person 25-45 clear-cut reaches to
+the disc for the reaction delay: with 60 trials (12-18) the SD of the delays is off by
+about 20 % from sampling alone (``benchmarks/bench_fit_movement.py``: median error 12 %,
+bias +2 % over 42 people at 60 trials).
 """
 
 from __future__ import annotations
@@ -14,7 +17,7 @@ import pandas as pd
 import pytest
 
 from papa_analysis.errors import InputError, LeftOutWarning
-from papa_analysis.fit import fit_movement
+from papa_analysis.fit import fit_movement, movement
 from papa_analysis.fit.movement import COLUMNS, FIXED, PARAMETERS
 from papa_analysis.fit.movement_paths import hand_movements
 from papa_analysis.model.params import MovementParams
@@ -34,7 +37,7 @@ NOISE = (
 
 @pytest.fixture(scope="module")
 def study():
-    config = StudyConfig(protocol=Protocol(n_blocks=1, n_trials=60))
+    config = StudyConfig(protocol=Protocol(n_blocks=1, n_trials=150))
     return simulate_study(n_hhi=3, n_deception=0, n_informed=1, random_state=11, config=config)
 
 
@@ -171,3 +174,16 @@ def test_bad_options_are_named(study, kwargs, message):
 def test_not_a_dataset():
     with pytest.raises(InputError, match=r"fit_movement: dataset: expected a papa_analysis\.io"):
         fit_movement(pd.DataFrame())
+
+
+def test_close_calls_would_inflate_the_reaction_delays(study, fitted, monkeypatch):
+    # with every timed reach (also those where both hands were about as near the disc, and
+    # the decision's own time adds to the reaction) the delays come out later and wider
+    monkeypatch.setattr(movement, "CLEAR_ADVANTAGE", -np.inf)
+    every = fit_movement(study, n_boot=0)
+    names = ["reaction_delay_s", "reaction_delay_sd_s"]
+    clear = fitted[fitted["parameter"].isin(names)].set_index(["participant_id", "parameter"])
+    every = every[every["parameter"].isin(names)].set_index(["participant_id", "parameter"])
+    assert (every["n_segments"] > clear["n_segments"]).all()
+    shift = (every["estimate"] / clear["estimate"]).groupby(level="parameter").median()
+    assert shift["reaction_delay_s"] > 1.02 and shift["reaction_delay_sd_s"] > 1.3, shift
