@@ -68,7 +68,7 @@ def _defaults() -> dict[str, float]:
 def _naive(ds, pid: str) -> dict[str, float]:
     """Naive least-squares gains of one participant (see the module's description)."""
     moves = hand_movements(ds, [pid], MovementParams().arrival_tolerance_m)
-    data = fm._collect(moves, pid, ds.geometry, fm._arm_lengths(ds))
+    data = fm._collect(moves, pid, ds.geometry, fm._arm_lengths(ds), DT)
     fit = fit_speed(data.speed)
     used = fit.used if fit is not None else np.ones(data.n, dtype=bool)
     out = {}

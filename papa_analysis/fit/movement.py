@@ -210,7 +210,7 @@ def fit_movement(
     )
     moves = hand_movements(dataset, people, MovementParams().arrival_tolerance_m)
     arms = _arm_lengths(dataset)
-    data = [_collect(moves, pid, dataset.geometry, arms) for pid in people]
+    data = [_collect(moves, pid, dataset.geometry, arms, dt) for pid in people]
     seeds = spawn_seeds(random_state, len(people))
     work = [(d, n_boot, ci_level, s, dt) for d, s in zip(data, seeds, strict=True)]
     parts = parallel_map(
@@ -272,8 +272,11 @@ def _arm_lengths(dataset: Any) -> dict[str, float]:
     )
 
 
-def _collect(moves: Movements, pid: str, geometry: Any, arms: dict[str, float]) -> _Participant:
-    """One participant's estimator inputs from their movements."""
+def _collect(
+    moves: Movements, pid: str, geometry: Any, arms: dict[str, float], dt: float = 0.0
+) -> _Participant:
+    """One participant's estimator inputs from their movements (``dt``: the Euler step
+    whose gains are wanted, 0 for continuous time)."""
     table = moves.table
     rows = np.flatnonzero((table["participant_id"] == pid).to_numpy())
     mine = table.iloc[rows]
@@ -281,7 +284,7 @@ def _collect(moves: Movements, pid: str, geometry: Any, arms: dict[str, float]) 
     kind = mine["goal_kind"].to_numpy()
     goals = mine[["goal_x", "goal_y"]].to_numpy(dtype=float)
     owner = np.arange(rows.size)
-    speed = speed_stats(t, x, y, goals)
+    speed = speed_stats(t, x, y, goals, lead=dt / 2.0)
     to_disc = kind == "disc"
     closest = np.where(kind == "arrival", ARRIVAL_MIN_DISTANCE_M, MIN_DISTANCE_M)
     heading = heading_stats(t, x, y, goals, DEFAULT.c1, DEFAULT.c2, closest)

@@ -61,20 +61,35 @@ class SpeedStats:
 
 
 def speed_stats(
-    t: list[np.ndarray], x: list[np.ndarray], y: list[np.ndarray], goals: np.ndarray
+    t: list[np.ndarray],
+    x: list[np.ndarray],
+    y: list[np.ndarray],
+    goals: np.ndarray,
+    lead: float = 0.0,
 ) -> SpeedStats:
     """:class:`SpeedStats` of movements given by samples and goals ``(n, 2)``.
 
     Each movement's first sample is its last still one; the integration starts at the
-    next, the first that moved.
+    next, the first that moved. Its last sample is the first still one: the hand stopped
+    somewhere in the interval before it, abruptly, not by equation (2), so that interval is
+    left out. ``lead`` (s) takes the drive ``1 - exp(-d)`` that much later than the speed:
+    in the simulator's semi-implicit Euler step of ``h`` the speed of ``[t_n - h, t_n]``
+    (centred at ``t_n - h/2``) changes by a second difference driven by the distance at
+    ``t_n``, so in continuous time the drive leads the speed by ``h/2``
+    (``docs/fitting.md``); 0 for continuous-time gains.
     """
     n = len(t)
     gram, amp = np.zeros((n, 3, 3)), np.zeros((n, 3))
-    free, scale = np.full((n, 2), np.nan), np.zeros(n)
+    # a movement too short to fit keeps free = NaN (never used) and a unit scale
+    free, scale = np.full((n, 2), np.nan), np.ones(n)
     for j in range(n):
-        tt, xx, yy = t[j][1:], x[j][1:], y[j][1:]
+        tt, xx, yy = t[j][1:-1], x[j][1:-1], y[j][1:-1]
+        if tt.size < 6:
+            continue
         sigma = np.r_[0.0, np.cumsum(np.hypot(np.diff(xx), np.diff(yy)))]
         d = np.hypot(goals[j, 0] - xx, goals[j, 1] - yy)
+        if lead > 0:
+            d = np.interp(tt + lead, tt, d)
         s1 = cumulative_trapezoid(sigma, tt, initial=0.0)
         s2 = cumulative_trapezoid(s1, tt, initial=0.0)
         u3 = 1.0 - np.exp(-d)

@@ -111,15 +111,21 @@ def test_deterministic_whatever_the_jobs(study):
 
 
 def test_continuous_time_gains_are_the_euler_ones_stretched(study, fitted):
-    pid = "hhi01-p1"
-    cont = fit_movement(study, participants=[pid], n_boot=0, update_rate_hz=None)
-    euler = fitted[fitted["participant_id"] == pid].set_index("parameter")["estimate"]
-    cont = cont.set_index("parameter")["estimate"]
-    b = cont["b_v"]
+    cont = fit_movement(study, n_boot=0, update_rate_hz=None)
+    euler = fitted.set_index(["participant_id", "parameter"])["estimate"]
+    cont = cont.set_index(["participant_id", "parameter"])["estimate"]
+    ratio = (euler / cont).groupby(level="parameter").median()
+    stretch = 1 + cont.xs("b_g", level="parameter").median() / 80.0 / 2.0
     # the simulator's semi-implicit Euler step acts like a continuous damping b / (1 - b dt/2)
-    assert euler["b_v"] == pytest.approx(b / (1 + b / 80.0 / 2.0))
-    assert euler["v_max_mps"] == pytest.approx(cont["v_max_mps"])
-    assert np.isnan(fit_movement(study, participants=[pid], n_boot=0)["ci_low"]).all()
+    # and stiffness k / (1 - b dt/2) (about 8 % more for b = 12 at 80 Hz); per person the two
+    # fits also differ in the movements the speed fit keeps, so this holds for the medians
+    for name in ("b_g", "k_g"):
+        assert ratio[name] == pytest.approx(1 / stretch, abs=0.015), (name, ratio[name])
+    # the speed's Euler gains also undo the step's lead of the drive by dt/2: lower still
+    for name in ("b_v", "k_v"):
+        assert 1 / stretch - 0.05 < ratio[name] < 1 / stretch - 0.01, (name, ratio[name])
+    assert ratio["v_max_mps"] == pytest.approx(1.0, abs=0.02)
+    assert np.isnan(fit_movement(study, participants=["hhi01-p1"], n_boot=0)["ci_low"]).all()
 
 
 def test_goals_of_movements(study):
