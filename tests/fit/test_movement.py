@@ -2,7 +2,7 @@
 
 The study is small (three HHI pairs and one HAI session, one block of the paper's 150
 trials) and is simulated and fitted once per module; the true parameters are the dataset's
-provenance ``actors``. A block of 150 trials gives each person 25-45 clear-cut reaches to
+provenance ``actors``. A block of 150 trials gives each person 22-56 clear-cut reaches to
 the disc for the reaction delay: with 60 trials (12-18) the SD of the delays is off by
 about 20 % from sampling alone (``benchmarks/bench_fit_movement.py``: median error 12 %,
 bias +2 % over 42 people at 60 trials).
