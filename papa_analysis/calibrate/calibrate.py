@@ -229,14 +229,15 @@ def _fill_missing(values: pd.DataFrame, humans: list[str], config: StudyConfig) 
         column = values[name]
         missing = column.isna()
         if missing.any():
-            fill = float(column.mean()) if column.notna().any() else float(fallback)
-            values.loc[missing, name] = fill
-            gaps += [f"{pid} {name}" for pid in column.index[missing]]
+            fitted = column.notna().any()
+            values.loc[missing, name] = float(column.mean()) if fitted else float(fallback)
+            who = column.index[missing].tolist()
+            names = ", ".join(who[:10]) + (f" and {len(who) - 10} more" if len(who) > 10 else "")
+            source = "the mean of the participants fitted" if fitted else "the population centre"
+            gaps.append(f"{name} of {names} is {source}")
     if gaps:
         warnings.warn(
-            f"calibrate: too few movements to fit {len(gaps)} value(s) "
-            f"({', '.join(gaps[:6])}{' ...' if len(gaps) > 6 else ''}); they are the mean of "
-            "the participants fitted (or the population centre when none was)",
+            "calibrate: too few usable movements to fit every value: " + "; ".join(gaps),
             FitWarning,
             stacklevel=3,
         )

@@ -35,7 +35,12 @@ def test_every_participant_gets_their_fitted_movements(tiny_study, calibrated):
     people = tiny_study.participants.astype({"participant_id": str})
     assert list(actors.participants) == people["participant_id"].tolist()
     assert actors.source == tiny_study.meta.name
-    fitted = fit_movement(tiny_study, n_boot=0).set_index(["participant_id", "parameter"])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # who it leaves out: calibrate's fallback below
+        table = fit_movement(tiny_study, n_boot=0)
+    fitted = table.set_index(["participant_id", "parameter"])
+    delays = table[table["parameter"] == "reaction_delay_s"].set_index("participant_id")
+    delays = delays["estimate"]
     for row in people.itertuples():
         twin = actors.participants[row.participant_id]
         assert twin.height_m == pytest.approx(row.height_m)
@@ -47,7 +52,13 @@ def test_every_participant_gets_their_fitted_movements(tiny_study, calibrated):
         est = fitted["estimate"].xs(row.participant_id)
         assert twin.movement.v_max_mps == pytest.approx(est["v_max_mps"])
         assert twin.movement.k_g == pytest.approx(est["k_g"])
-        assert twin.reaction_delay_s == pytest.approx(est["reaction_delay_s"])
+        if row.participant_id in delays.index:
+            assert twin.reaction_delay_s == pytest.approx(delays[row.participant_id])
+        else:  # too few clear-cut reaches: the others' mean, else the population centre's
+            fallback = delays.mean() if len(delays) else TINY.population.reaction_delay_s[0]
+            assert twin.reaction_delay_s == pytest.approx(fallback)
+            gap = [m for m in messages if "reaction_delay_s of" in m]
+            assert gap and row.participant_id in gap[0]
         assert twin.noise.heading_diffusion == pytest.approx(est["heading_diffusion"])
         # what frames do not show is the population centre's
         assert twin.noise.drive_noise_sd == TINY.population.noise.drive_noise_sd
@@ -79,7 +90,9 @@ def test_the_actors_file_round_trips_and_makes_twins(tiny_study, calibrated, tmp
 
 
 def test_without_decisions_the_population_centre_decides(tiny_study):
-    actors = calibrate(tiny_study, config=TINY, decisions=False)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", FitWarning)  # the tiny study's fallbacks
+        actors = calibrate(tiny_study, config=TINY, decisions=False)
     human = actors.participants["hhi01-p1"]
     assert human.decision.sigma_pickup == TINY.papa.decision.sigma_pickup
     assert human.decision.sigma_s == pytest.approx(
