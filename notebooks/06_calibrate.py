@@ -67,7 +67,9 @@ for w in caught:
 
 # %% [markdown]
 # The fitted movement parameters beside the true ones (the simulated study records them in
-# its provenance: `Actors.from_simulated`).
+# its provenance: `Actors.from_simulated`). A value this small a study cannot fit (for
+# instance the reaction delay, which needs ten clear-cut reaches) is the fallback that the
+# warning above names.
 
 # %%
 truth = Actors.from_simulated(study)
