@@ -32,7 +32,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--pdf",
         action="store_true",
         help="also print the report to report.pdf beside index.html (A4, the print "
-        "stylesheet) with headless Chromium; needs Chromium and chromedriver",
+        "stylesheet) with headless Chromium; needs Chromium and chromedriver (checked first)",
     )
     parser.set_defaults(func=run)
 
@@ -42,6 +42,18 @@ def run(args: argparse.Namespace) -> int:
     from papa_analysis.parallel import open_executor
     from papa_analysis.report.study import ensure_default_study, report_dataset
 
+    if args.pdf:
+        from papa_analysis.report.browser import BrowserUnavailableError, find_browser
+
+        try:  # before the report: a missing browser should not cost a whole report's time
+            find_browser()
+        except BrowserUnavailableError as exc:
+            print(
+                f"papa report --pdf: {exc} No report written: without --pdf it writes the HTML "
+                "report alone.",
+                file=sys.stderr,
+            )
+            return 1
     with open_executor(args.scheduler) as executor:
         engine = {"jobs": args.jobs, "executor": executor}
         if args.simulate_default:
@@ -57,12 +69,7 @@ def run(args: argparse.Namespace) -> int:
     if not result.warnings.empty:
         print(f"{len(result.warnings)} warning(s) listed in the report's last section")
     if args.pdf:
-        from papa_analysis.report.browser import BrowserUnavailableError, print_pdf
+        from papa_analysis.report.browser import print_pdf
 
-        try:
-            pdf = print_pdf(index, Path(result.out) / "report.pdf")
-        except BrowserUnavailableError as exc:
-            print(f"papa report: no PDF written: {exc}", file=sys.stderr)
-            return 1
-        print(f"PDF written to {pdf}")
+        print(f"PDF written to {print_pdf(index, Path(result.out) / 'report.pdf')}")
     return 0

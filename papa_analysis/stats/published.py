@@ -26,6 +26,7 @@ flagged as a likely swap.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -532,7 +533,19 @@ def check_published(results: dict[str, Any] | None = None) -> pd.DataFrame:
     >>> bool(row["agrees"].iloc[0]), round(float(row["recomputed"].iloc[0]), 3)
     (True, 0.427)
     """
-    results = load_published() if results is None else results
+    if results is None:
+        return _paper_check().copy()
+    return _check(results)
+
+
+@functools.cache
+def _paper_check() -> pd.DataFrame:
+    # The paper's numbers never change and the interval search takes seconds; every report
+    # in a process (a test session, a notebook) needs the same table.
+    return _check(load_published())
+
+
+def _check(results: dict[str, Any]) -> pd.DataFrame:
     rows = [row for test in results["tests"] for row in _check_test(test)]
     return pd.DataFrame(rows, columns=list(CHECK_COLUMNS)).astype({"agrees": bool})
 

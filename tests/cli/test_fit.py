@@ -145,9 +145,14 @@ def test_missing_output_folder_is_named(study, tmp_path, capsys):
     assert "does not exist" in capsys.readouterr().err
 
 
-def test_fit_on_the_agent_scale(study, tmp_path, capsys):
+def test_fit_on_the_agent_scale(tmp_path, capsys):
     """--scale agent calibrates on simulated studies of the data's design and writes the
     agent-scale estimate (the recovery itself is tests/fit/test_agent_scale.py)."""
+    # one pair and one short block: the calibration simulates 10 studies of this design
+    config = StudyConfig(protocol=Protocol(n_blocks=1, n_trials=30))
+    one_pair = simulate_study(n_hhi=1, n_deception=0, n_informed=0, random_state=5, config=config)
+    study = tmp_path / "study"
+    save_dataset(one_pair, study)
     out = tmp_path / "agent.csv"
     args = ["fit", str(study), "--decision", "pickup", "--scale", "agent"]
     assert main([*args, "--calibration-studies", "2", "--no-progress", "--out", str(out)]) == 0

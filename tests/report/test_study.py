@@ -9,6 +9,8 @@ import pytest
 
 from papa_analysis.cli import main
 from papa_analysis.io import save_dataset
+from papa_analysis.report import build_report
+from papa_analysis.report.sections.movement import STAGES as MOVEMENT_STAGES
 from papa_analysis.report.study import STAGES, ensure_default_study, report_dataset
 from papa_analysis.simulate import Protocol, StudyConfig, save_simulated_study
 
@@ -114,8 +116,8 @@ def test_cli_pdf_without_a_browser_says_how_to_get_one(tmp_path, monkeypatch, ca
     args = ["report", str(EXAMPLE), "--out", str(tmp_path / "r"), "--jobs", "1", "--pdf"]
     assert main(args) == 1
     err = capsys.readouterr().err
-    assert "no PDF written" in err and "apt-get install chromium chromium-driver" in err
-    assert (tmp_path / "r" / "index.html").exists() and not (tmp_path / "r" / "report.pdf").exists()
+    assert "--pdf" in err and "apt-get install chromium chromium-driver" in err
+    assert "no report written" in err and not (tmp_path / "r").exists()  # said before the work
 
 
 def test_default_study_cache_is_reused(tmp_path, monkeypatch):
@@ -172,7 +174,7 @@ def test_log_without_disc_reports_movements_and_says_why(tmp_path):
         frames=ds.frames[ds.frames["session_id"] == "S01"],
         participants=ds.participants[ds.participants["participant_id"].isin(["P01", "P02"])],
     )
-    small = report_dataset(save_dataset(one, tmp_path / "one"), tmp_path / "r1", progress=False)
+    small = build_report(one, tmp_path / "r1", MOVEMENT_STAGES)
     assert "band over only 2 participant(s)" in " ".join(small.warnings["message"])
     drawn = pd.read_csv(small.out / "tables" / "speed_profile_movements.csv")
     assert drawn[["ci_low", "ci_high"]].isna().all().all()
