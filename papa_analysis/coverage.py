@@ -14,10 +14,12 @@ from collections.abc import Iterable, Sequence
 
 import pandas as pd
 
-from papa_analysis.errors import LeftOutWarning
+from papa_analysis.errors import LeftOutWarning, NotIdentifiableError
 
 #: Units named in one message; the rest are counted.
 SHOWN = 10
+#: Why an analysis of a pair leaves a one-person session out.
+ONE_ACTOR = "one actor: blocks.actor_B is empty, and this analysis needs two"
 
 
 def warn_left_out(
@@ -107,3 +109,67 @@ def no_block(phases: Sequence[str]) -> str:
     'no experimental block'
     """
     return f"no {' or '.join(map(str, phases))} block"
+
+
+def one_person_sessions(blocks: pd.DataFrame) -> list[str]:
+    """Sessions with a block that has no actor on side B (a one-person task), sorted.
+
+    Parameters
+    ----------
+    blocks : pandas.DataFrame
+        The blocks table (``session_id``, ``actor_B``).
+
+    Returns
+    -------
+    list of str
+        Their ids.
+
+    Examples
+    --------
+    >>> blocks = pd.DataFrame({"session_id": ["S1", "S2"], "actor_B": ["P2", None]})
+    >>> one_person_sessions(blocks)
+    ['S2']
+    """
+    alone = blocks["actor_B"].isna().to_numpy()
+    return sorted(set(blocks["session_id"].astype(str)[alone]))
+
+
+def pair_blocks(blocks: pd.DataFrame, analysis: str) -> pd.DataFrame:
+    """The blocks of the sessions with two actors, for an analysis of pairs.
+
+    A session with a one-person block (``actor_B`` empty) is left out, and
+    :func:`warn_left_out` says so; when no session is left the analysis cannot run.
+
+    Parameters
+    ----------
+    blocks : pandas.DataFrame
+        The blocks table (``session_id``, ``actor_B``).
+    analysis : str
+        The analysis, named in the warning and the error.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The rows of ``blocks`` of two-actor sessions.
+
+    Raises
+    ------
+    NotIdentifiableError
+        When every session has one actor: "<analysis> needs two actors: ...".
+
+    Examples
+    --------
+    >>> blocks = pd.DataFrame({"session_id": ["S1"], "actor_B": ["P2"]})
+    >>> len(pair_blocks(blocks, "division of labour"))
+    1
+    """
+    alone = one_person_sessions(blocks)
+    if not alone:
+        return blocks
+    kept = blocks[~blocks["session_id"].astype(str).isin(alone)]
+    if kept.empty:
+        raise NotIdentifiableError(
+            f"{analysis} needs two actors: every session has one (blocks.actor_B is empty)"
+        )
+    warn_left_out(analysis, "session", alone, ONE_ACTOR, stacklevel=4)
+    return kept

@@ -14,6 +14,7 @@ so that these constraints hold (see ``SOURCES``).
 
 from __future__ import annotations
 
+import re
 from dataclasses import asdict, dataclass, field, fields
 from typing import Any
 
@@ -22,7 +23,10 @@ import numpy as np
 from papa_analysis.errors import InputError
 from papa_analysis.inputs import is_finite_number
 
+#: The paper's five targets, named by the colour of their discs (the default geometry's).
 TARGET_COLORS: tuple[str, ...] = ("M", "Y", "G", "B", "R")
+#: What a target's name may be: a task of any number of targets names each one.
+TARGET_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,31}$")
 SIDES: tuple[str, ...] = ("A", "B")
 
 SOURCES: dict[str, str] = {
@@ -57,7 +61,10 @@ class TaskGeometry:
     appearance_x_m, appearance_y_m : tuple of float
         ``(low, high)`` ranges of the disc-appearance box.
     targets : dict
-        Target centre ``(x, y)`` per colour code M, Y, G, B, R.
+        Target centre ``(x, y)`` per target name; the paper's five are named by their
+        discs' colours M, Y, G, B, R (the default). A task may have any number of targets
+        with any names (letters, digits, ``_.-``, up to 32 characters); ``trials.color``
+        then holds these names.
     rest_A_m, rest_B_m : tuple of float
         Resting right-hand position ``(x, y)`` of the actor on side A and B.
     disc_radius_m, hand_radius_m : float
@@ -106,11 +113,7 @@ class TaskGeometry:
             low, high = getattr(self, name)
             if not low < high:
                 problems.append(f"{name} must be (low, high) with low < high, got {(low, high)}")
-        if set(self.targets) != set(TARGET_COLORS):
-            problems.append(
-                f"targets must have exactly the colours {list(TARGET_COLORS)}, "
-                f"got {sorted(self.targets)}"
-            )
+        problems += _target_problems(self.targets)
         if problems:
             raise InputError("TaskGeometry: " + "; ".join(problems))
 
@@ -125,12 +128,12 @@ class TaskGeometry:
         return (0.0, self.table_length_m, 0.0, self.table_width_m)
 
     def target(self, color: str) -> tuple[float, float]:
-        """Centre of the target of ``color`` (one of M, Y, G, B, R)."""
+        """Centre of the target named ``color`` (the default's: M, Y, G, B, R)."""
         try:
             return self.targets[color]
-        except KeyError:
+        except (KeyError, TypeError):
             raise InputError(
-                f"unknown target colour {color!r}; expected one of {list(TARGET_COLORS)}"
+                f"unknown target {color!r}; this geometry's targets are {list(self.targets)}"
             ) from None
 
     def rest(self, side: str) -> tuple[float, float]:
@@ -171,7 +174,25 @@ class TaskGeometry:
                     kwargs[key] = float(value)
         except (TypeError, ValueError, AttributeError, IndexError) as exc:
             raise InputError(f"{where}: malformed value for {key!r}: {exc}") from None
-        return cls(**kwargs)
+        try:
+            return cls(**kwargs)
+        except InputError as exc:
+            raise InputError(f"{where}: {exc}") from None
+
+
+def _target_problems(targets: object) -> list[str]:
+    if not isinstance(targets, dict) or not targets:
+        return [f"targets must name at least one target's (x, y), got {targets!r}"]
+    problems = []
+    bad = [name for name in targets if not (isinstance(name, str) and TARGET_NAME.match(name))]
+    if bad:
+        problems.append(
+            f"target names must be letters, digits and _.- (up to 32 characters), got {bad}"
+        )
+    for name, place in targets.items():
+        if not (isinstance(place, tuple) and len(place) == 2 and all(map(is_finite_number, place))):
+            problems.append(f"target {name!r} must be (x, y) in metres, got {place!r}")
+    return problems
 
 
 def _listify(value: Any) -> Any:

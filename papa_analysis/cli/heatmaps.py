@@ -83,13 +83,19 @@ def _heatmaps(dataset: object, out: object, by: str, bins: str) -> int:
         groups = [str(c) for c in pd.unique(dataset.sessions["condition"])]
     else:
         groups = ["all sessions"]
+    # a one-person task tracks one side's hand: no empty map for the other
+    sides = [s for s in ("A", "B") if (frames["point"] == f"hand_{s}").any()] or ["A", "B"]
     fig, axes = plt.subplots(
-        len(groups), 2, figsize=(11, 3.6 * len(groups)), squeeze=False, layout="constrained"
+        len(groups),
+        len(sides),
+        figsize=(5.5 * len(sides), 3.6 * len(groups)),
+        squeeze=False,
+        layout="constrained",
     )
     cells = []
     for row, group in zip(axes, groups, strict=True):
         rows = frames if by == "none" else frames[frames["condition"] == group]
-        for ax, side in zip(row, ("A", "B"), strict=True):
+        for ax, side in zip(row, sides, strict=True):
             hist = trajectory_histogram(
                 rows, bins=bins, geometry=dataset.geometry, points=(f"hand_{side}",)
             )
@@ -104,7 +110,7 @@ def _heatmaps(dataset: object, out: object, by: str, bins: str) -> int:
         out / "heatmaps.png", lambda p: fig.savefig(p, format="png", dpi=150, bbox_inches="tight")
     )
     plt.close(fig)
-    return len(groups) * 2
+    return len(groups) * len(sides)
 
 
 def _same_side_emd(

@@ -51,6 +51,8 @@ def paper_tree(decision: str) -> dict[str, Any]:
     }
 
 
+#: Body-size attributes (per side), which need the participants' measurements.
+BODY_SIZE = ("height", "arm_length")
 #: Class labels of the pass tree.
 PASS_LABELS: tuple[str, str] = ("no_pass", "pass")
 #: The tree's class name of each choice of each decision (a pass's as in the Weka goldens).
@@ -183,6 +185,7 @@ def decision_tree_analysis(
     missing = [c for c in chosen if c not in table.columns]
     if missing:
         raise InputError(f"data: the {decision} table lacks column(s) {missing}")
+    chosen = _measured(table, decision, chosen)
     X, y = _rows(table, decision, chosen)
     result = eliminate_attributes(
         X,
@@ -229,6 +232,25 @@ def decision_tree_analysis(
         summary=summary,
         tree=result.tree,
     )
+
+
+def _measured(table: pd.DataFrame, decision: str, chosen: list[str]) -> list[str]:
+    """``chosen`` without the body-size attributes no participant was measured for (a
+    lab without height or arm length), saying which were left out."""
+    unmeasured = [
+        a
+        for a in chosen
+        if a.rsplit("_", 1)[0] in BODY_SIZE and table[a].isna().all() and len(table)
+    ]
+    columns = sorted({f"participants.{a.rsplit('_', 1)[0]}_m" for a in unmeasured})
+    warn_left_out(
+        f"{decision} tree",
+        "attribute",
+        unmeasured,
+        f"no participant has {' or '.join(columns)}",
+        stacklevel=4,
+    )
+    return [a for a in chosen if a not in unmeasured]
 
 
 def _rows(table: pd.DataFrame, decision: str, chosen: list[str]) -> tuple[pd.DataFrame, np.ndarray]:

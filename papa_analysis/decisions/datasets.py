@@ -26,10 +26,10 @@ from typing import Any, Literal
 import numpy as np
 import pandas as pd
 
-from papa_analysis.coverage import no_block, sessions_without_phase, warn_left_out
-from papa_analysis.errors import InputError
+from papa_analysis.coverage import no_block, pair_blocks, sessions_without_phase, warn_left_out
+from papa_analysis.errors import InputError, NotIdentifiableError
 from papa_analysis.events import with_derived_events
-from papa_analysis.geometry import SIDES, TARGET_COLORS
+from papa_analysis.geometry import SIDES
 from papa_analysis.inputs import is_finite_number, require_columns, require_dataset
 from papa_analysis.model.sequences import PASS, PICKUP, decision_kind
 
@@ -45,7 +45,7 @@ KEY_COLUMNS: dict[str, str] = {
     "actor_B": "participant_id of the actor on side B in this block",
     "kind_A": "kind (human or agent) of the actor on side A",
     "kind_B": "kind (human or agent) of the actor on side B",
-    "color": "disc colour, which names its target (M, Y, G, B, R)",
+    "color": "the disc's target, named as the geometry names it (the paper's: M, Y, G, B, R)",
 }
 
 _PER_SIDE: dict[str, str] = {
@@ -321,12 +321,16 @@ def _trial_table(
         "trials",
         ["session_id", "block", "trial", "color", "appear_time", "disc_x", "disc_y"],
     )
-    if "pickup_side" not in trials.columns or trials["pickup_side"].isna().all():
-        trials = with_derived_events(dataset).trials
-    require_columns(trials, "trials", ["pickup_side", "passed"])
     actors = dataset.actors()
     if conditions is not None:
         actors = actors[actors["condition"].isin(list(conditions))]
+    # a decision is one actor's choice given the coactor: a one-person session has none
+    blocks = dataset.blocks
+    pairs = pair_blocks(blocks[blocks["session_id"].isin(actors["session_id"])], "decision table")
+    actors = actors[actors["session_id"].isin(pairs["session_id"])]
+    if "pickup_side" not in trials.columns or trials["pickup_side"].isna().all():
+        trials = with_derived_events(dataset).trials
+    require_columns(trials, "trials", ["pickup_side", "passed"])
     missing = [] if phases is None else sessions_without_phase(actors, phases)
     if phases is not None:
         actors = actors[actors["phase"].isin(list(phases))]
@@ -341,9 +345,12 @@ def _trial_table(
     table = table.sort_values(["session_id", "block", "trial"], ignore_index=True)
     geometry = dataset.geometry
     colors = table["color"].astype(object)
-    unknown = sorted(set(colors.dropna()) - set(TARGET_COLORS))
+    unknown = sorted(set(colors.dropna()) - set(geometry.targets))
     if unknown:
-        raise InputError(f"trials: column 'color' has unknown colour(s) {unknown}")
+        raise InputError(
+            f"trials: column 'color' names target(s) {unknown} the dataset's geometry does "
+            f"not have (its targets: {list(geometry.targets)})"
+        )
     target = np.array([geometry.target(c) for c in colors], dtype=float).reshape(-1, 2)
     table["target_x"], table["target_y"] = target[:, 0], target[:, 1]
     hands = _hands_at_appearance(dataset.frames, table, max_lag_s)
@@ -368,6 +375,53 @@ def _trial_table(
     return table
 
 
+def require_measured(table: pd.DataFrame, names: Sequence[str], analysis: str) -> None:
+    """Stop ``analysis`` when a decision table lacks a body measurement it needs.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        A decision table (``<name>_A``, ``<name>_B`` and, to name the participants,
+        ``actor_A``, ``actor_B``).
+    names : sequence of str
+        The per-side measurements needed: ``"arm_length"`` (the reach R that normalises
+        distances), ``"height"``.
+    analysis : str
+        What needs them, the error's first words.
+
+    Raises
+    ------
+    NotIdentifiableError
+        When a row lacks one: names the participants table's column and the participants.
+
+    Examples
+    --------
+    >>> t = pd.DataFrame({"arm_length_A": [0.6], "arm_length_B": [None],
+    ...                   "actor_A": ["P1"], "actor_B": ["P2"]})
+    >>> require_measured(t, ["arm_length"], "the pass drive")
+    Traceback (most recent call last):
+    ...
+    papa_analysis.errors.NotIdentifiableError: the pass drive needs ... participant(s) P2
+    """
+    for name in names:
+        who: set[str] = set()
+        for side in SIDES:
+            column = f"{name}_{side}"
+            if column not in table.columns:
+                continue
+            lacking = table[column].isna().to_numpy()
+            actor = f"actor_{side}"
+            if actor in table.columns:
+                who |= set(table.loc[lacking, actor].dropna().astype(str))
+            elif lacking.any():
+                who.add(f"side {side} (column {column})")
+        if who:
+            raise NotIdentifiableError(
+                f"{analysis} needs participants.{name}_m: no value for participant(s) "
+                + ", ".join(sorted(who)[:10])
+            )
+
+
 def _distance(dx: np.ndarray, dy: np.ndarray) -> np.ndarray:
     # Rounded to the nanometre: mirror-image geometry (side A's rest to a target and side
     # B's to its mirror) must give equal distances, not ones a rounding error apart, or a
@@ -384,10 +438,11 @@ def _actors_wide(actors: pd.DataFrame) -> pd.DataFrame:
         "arm_length_m": "arm_length",
         "waist_height_m": "waist_height",
     }
-    require_columns(actors, "participants", ["participant_id", "kind", "height_m", "arm_length_m"])
+    require_columns(actors, "participants", ["participant_id", "kind"])
     actors = actors.copy()
-    if "waist_height_m" not in actors.columns:
-        actors["waist_height_m"] = np.nan
+    for name in ("height_m", "arm_length_m", "waist_height_m"):
+        if name not in actors.columns:  # not measured: the attributes are missing values
+            actors[name] = np.nan
     missing = actors[actors["kind"].isna()]
     if not missing.empty:
         raise InputError(

@@ -35,7 +35,7 @@ from typing import Any, Literal
 import numpy as np
 import pandas as pd
 
-from papa_analysis.decisions.datasets import decision_table
+from papa_analysis.decisions.datasets import decision_table, require_measured
 from papa_analysis.inputs import check_number, check_positive, require_columns
 from papa_analysis.model.equations import pass_drive, pickup_drive
 from papa_analysis.model.params import DecisionParams
@@ -132,6 +132,7 @@ def pickup_drives(
     [-1.4]
     """
     require_columns(table, "table", _PICKUP_NEEDS[4:])
+    require_measured(table, ["arm_length", "height"], "the pick-up drive (equation 6)")
     sigma = check_positive(sigma, "sigma")
     scaling = DecisionParams(
         height_ref_m=check_positive(height_ref_m, "height_ref_m"),
@@ -171,6 +172,7 @@ def holder_reach(table: pd.DataFrame) -> np.ndarray:
     >>> holder_reach(t).tolist()
     [0.5, 0.6]
     """
+    require_measured(table, ["arm_length"], "the pass drive (equation 4)")
     a = table["holder_side"].astype(object).eq("A").to_numpy()
     return np.where(a, table["arm_length_A"].to_numpy(float), table["arm_length_B"].to_numpy(float))
 

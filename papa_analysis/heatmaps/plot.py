@@ -187,7 +187,7 @@ class Layout(Plot):
 def draw_layout(
     geometry: TaskGeometry | None = None, *, rest_color: str = "0.3", ax: Axes | None = None
 ) -> Layout:
-    """Draw the table outline, the five targets and the two rest positions in table metres.
+    """Draw the table outline, the geometry's targets and the two rest positions in table metres.
 
     Parameters
     ----------

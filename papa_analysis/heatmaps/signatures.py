@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from papa_analysis.coverage import no_block, sessions_without_phase, warn_left_out
+from papa_analysis.coverage import no_block, pair_blocks, sessions_without_phase, warn_left_out
 from papa_analysis.errors import InputError
 from papa_analysis.geometry import SIDES, TaskGeometry
 from papa_analysis.heatmaps.histogram import (
@@ -148,7 +148,9 @@ def signatures(
 
     A pair's signature counts both actors' hand positions (points ``hand_A`` and ``hand_B``)
     in a block; an actor's counts the hand of the side that actor stood on in that block
-    (``blocks.actor_A`` / ``actor_B``), so it follows the actor when sides switch.
+    (``blocks.actor_A`` / ``actor_B``), so it follows the actor when sides switch. A
+    one-person session (``actor_B`` empty) has actor signatures but no pair signature: the
+    pair level leaves it out, saying so.
 
     Parameters
     ----------
@@ -304,6 +306,7 @@ def _units(blocks: pd.DataFrame, level: str, phases: Sequence[str] | None) -> pd
         warn_left_out("signatures", "session", missing, no_block(phases), stacklevel=4)
     blocks = blocks.sort_values(list(_BLOCK_KEYS)).reset_index(drop=True)
     if level == "pair":
+        blocks = pair_blocks(blocks, "pair signatures")
         units = blocks[[*_BLOCK_KEYS, "phase"]].copy()
         units["level"] = "pair"
         units["unit"] = units["session_id"].astype(str)
@@ -316,7 +319,8 @@ def _units(blocks: pd.DataFrame, level: str, phases: Sequence[str] | None) -> pd
         part["participant_id"] = blocks[f"actor_{side}"]
         per_side.append(part)
     units = pd.concat(per_side, ignore_index=True).sort_values([*_BLOCK_KEYS, "side"])
-    units = units.reset_index(drop=True)
+    # the empty side of a one-person block is no actor, so no unit
+    units = units[units["participant_id"].notna()].reset_index(drop=True)
     units.insert(3, "level", "actor")
     units.insert(4, "unit", units["session_id"].astype(str) + "/" + units["participant_id"])
     units["points"] = "hand_" + units["side"]

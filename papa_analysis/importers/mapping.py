@@ -210,9 +210,14 @@ class TrialField:
 
 @dataclass(frozen=True)
 class ParticipantsFile:
-    """The participants table: a CSV file, renamed and completed as the mapping says."""
+    """The participants table: a CSV file, renamed and completed as the mapping says.
 
-    path: Path
+    Without a file (no ``[participants]`` section, or one without ``file``) the table is one
+    row per actor named in the logs, with the mapping's ``values`` (``kind`` defaults to
+    ``human``) and no body measurements; the analyses that need them say so.
+    """
+
+    path: Path | None
     columns: dict[str, str] = field(default_factory=dict)
     values: dict[str, Any] = field(default_factory=dict)
     length_unit: str = "m"
@@ -430,7 +435,7 @@ def parse_mapping(data: dict[str, Any], path: Path) -> Mapping:
         ids=_ids(ctx, ctx.section(data, "ids", required=True)),
         points=_points(ctx, ctx.section(data, "points", required=True), fmt),
         transform=transform,
-        participants=_participants(ctx, ctx.section(data, "participants", required=True)),
+        participants=_participants(ctx, ctx.section(data, "participants")),
         trial_fields=_trial_fields(ctx, ctx.section(data, "trials")),
         holder=_holder(ctx, data.get("holder")),
         delimiter=delimiter,
@@ -724,8 +729,7 @@ def _trial_fields(ctx: _Context, table: dict[str, Any]) -> tuple[TrialField, ...
 
 
 def _participants(ctx: _Context, table: dict[str, Any]) -> ParticipantsFile:
-    file = ctx.string(table, "file", "[participants]", required=True)
-    assert file is not None
+    file = ctx.string(table, "file", "[participants]")
     columns = table.get("columns", {})
     values = table.get("values", {})
     fields = table_schema("participants").field_names
@@ -738,6 +742,10 @@ def _participants(ctx: _Context, table: dict[str, Any]) -> ParticipantsFile:
     unit = ctx.string(table, "length_unit", "[participants]") or "m"
     if unit not in LENGTH_UNITS:
         ctx.fail(f"[participants] length_unit must be one of {sorted(LENGTH_UNITS)}, got {unit!r}")
+    if file is None:
+        if columns:
+            ctx.fail("[participants] columns name a file's columns: give the file too")
+        return ParticipantsFile(None, {}, {"kind": "human", **values}, unit)
     path = Path(file)
     if not path.is_absolute():
         path = ctx.path.parent / path

@@ -645,13 +645,12 @@ def _sessions_blocks(ids: pd.DataFrame, m: Mapping) -> tuple[pd.DataFrame, pd.Da
 
 def _participants(m: Mapping, actors: list[str]) -> pd.DataFrame:
     spec = m.participants
-    where = f"participants file {spec.path} (mapping {m.path})"
-    if not spec.path.is_file():
-        raise InputError(f"{where} does not exist")
-    try:
-        raw = pd.read_csv(spec.path, dtype=str, keep_default_na=False)
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
-        raise InputError(f"{where} cannot be read: {exc}") from None
+    if spec.path is None:
+        where = f"[participants] of mapping {m.path}"
+        raw = pd.DataFrame({"participant_id": actors}, dtype=str)
+    else:
+        where = f"participants file {spec.path} (mapping {m.path})"
+        raw = _read_participants(spec.path, where)
     schema = table_schema("participants")
     present = [str(c) for c in raw.columns]
     out = pd.DataFrame(index=raw.index)
@@ -690,6 +689,15 @@ def _participants(m: Mapping, actors: list[str]) -> pd.DataFrame:
         )
     out = out[ids.isin(actors).to_numpy()]
     return out.sort_values("participant_id").reset_index(drop=True)
+
+
+def _read_participants(path: Path, where: str) -> pd.DataFrame:
+    if not path.is_file():
+        raise InputError(f"{where} does not exist")
+    try:
+        return pd.read_csv(path, dtype=str, keep_default_na=False)
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
+        raise InputError(f"{where} cannot be read: {exc}") from None
 
 
 def _check_length(values: pd.Series, spec: Any, where: str, unit: str) -> None:

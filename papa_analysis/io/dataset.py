@@ -107,8 +107,9 @@ class Dataset:
         Returns
         -------
         pandas.DataFrame
-            One row per session, block and side: ``session_id, block, phase, side,
-            participant_id, condition`` and the participant's columns (``kind``, ``height_m``,
+            One row per session, block and side with an actor (the empty side B of a
+            one-person block has none): ``session_id, block, phase, side, participant_id,
+            condition`` and the participant's columns (``kind``, ``height_m``,
             ``arm_length_m``, ...).
         """
         long = self.blocks.melt(
@@ -118,6 +119,7 @@ class Dataset:
             value_name="participant_id",
         )
         long["side"] = long["side"].str.removeprefix("actor_")
+        long = long[long["participant_id"].notna()]
         long = long.merge(self.sessions, on="session_id", how="left")
         long = long.merge(self.participants, on="participant_id", how="left")
         return long.sort_values(["session_id", "block", "side"], ignore_index=True)

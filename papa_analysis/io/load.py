@@ -12,6 +12,7 @@ import pandas as pd
 from pandas.api.types import union_categoricals
 
 from papa_analysis.errors import InputError
+from papa_analysis.geometry import TaskGeometry
 from papa_analysis.io.checks import (
     Origin,
     check_frames,
@@ -32,6 +33,7 @@ from papa_analysis.io.plausibility import (
     check_completeness,
     check_conditions,
     check_rates,
+    check_targets,
     check_trial_events,
 )
 from papa_analysis.io.problems import DatasetError, DatasetWarning, Problem
@@ -304,7 +306,7 @@ def typed_tables(dataset: Dataset) -> tuple[dict[str, pd.DataFrame], list[Proble
         return typed, problems
     origins = {n: Origin.single("") for n in typed}
     small = {n: t for n, t in typed.items() if n != "frames"}
-    problems += _small_table_checks(small, origins)
+    problems += _small_table_checks(small, origins, dataset.meta.geometry)
     problems += check_keys(typed, table_schema("frames"), origins["frames"])
     problems += check_frames(typed["frames"], dataset.meta.geometry, origins["frames"])
     if not any(p.severity == "error" for p in problems):
@@ -381,7 +383,7 @@ def scan_dataset(
             tables[name], origins[name] = table, origin
     small_ok = not any(p.severity == "error" for p in problems)
     if small_ok:
-        problems += _small_table_checks(tables, origins)
+        problems += _small_table_checks(tables, origins, descriptor.meta.geometry)
         small_ok = not any(p.severity == "error" for p in problems)
     frames = _scan_frames(
         folder, descriptor, sessions, columns, fast, tables if small_ok else None, keep_frames
@@ -513,13 +515,15 @@ def merge_across_files(problems: list[Problem]) -> list[Problem]:
 
 
 def _small_table_checks(
-    tables: Mapping[str, pd.DataFrame], origins: Mapping[str, Origin]
+    tables: Mapping[str, pd.DataFrame], origins: Mapping[str, Origin], geometry: TaskGeometry
 ) -> list[Problem]:
     problems: list[Problem] = []
     for name in tables:
         problems += check_keys(tables, table_schema(name), origins[name])
     if "blocks" in tables:
         problems += check_actors(tables["blocks"], origins["blocks"])
+    if "trials" in tables:
+        problems += check_targets(tables["trials"], geometry, origins["trials"])
     if "sessions" in tables:
         problems += check_conditions(tables["sessions"], origins["sessions"])
     return problems

@@ -15,6 +15,7 @@ from dataclasses import replace
 import numpy as np
 import pandas as pd
 
+from papa_analysis.geometry import TaskGeometry
 from papa_analysis.io.checks import Origin, close_matches
 from papa_analysis.io.problems import Problem
 from papa_analysis.schema import STUDY_CONDITIONS
@@ -190,6 +191,23 @@ def check_actors(blocks: pd.DataFrame, origin: Origin) -> list[Problem]:
         same & blocks["actor_A"].notna().to_numpy(),
         "the same participant stands on both sides of the block",
         blocks["actor_A"].to_numpy(),
+    )
+    return [] if found is None else [found]
+
+
+def check_targets(trials: pd.DataFrame, geometry: TaskGeometry, origin: Origin) -> list[Problem]:
+    """Trials whose target (``color``) is not one of the dataset's geometry's targets."""
+    if "color" not in trials.columns:
+        return []
+    names = trials["color"].astype(object)
+    unknown = (names.notna() & ~names.isin(list(geometry.targets))).to_numpy()
+    found = origin.locate(
+        "trials",
+        "color",
+        unknown,
+        f"not one of the dataset's targets {list(geometry.targets)} (datapackage.json "
+        "papa.geometry.targets; a mapping's [geometry] targets)",
+        names.to_numpy(),
     )
     return [] if found is None else [found]
 

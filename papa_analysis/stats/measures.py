@@ -15,7 +15,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 import pandas as pd
 
-from papa_analysis.coverage import no_block, sessions_without_phase, warn_left_out
+from papa_analysis.coverage import no_block, pair_blocks, sessions_without_phase, warn_left_out
 from papa_analysis.errors import InputError, PapaError
 from papa_analysis.inputs import require_columns, require_frame
 from papa_analysis.schema import STUDY_CONDITIONS, STUDY_PHASES
@@ -251,9 +251,10 @@ def _study_conditions_only(values: pd.DataFrame, measure: str) -> tuple[pd.DataF
 
 
 def _experimental_pickups(
-    trials: pd.DataFrame, blocks: pd.DataFrame, extra: Sequence[str] = ()
+    trials: pd.DataFrame, blocks: pd.DataFrame, analysis: str, extra: Sequence[str] = ()
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """Experimental trials with the actor who first picked the disc up, and the blocks."""
+    """Experimental trials of two-actor sessions with the actor who first picked the disc
+    up, and their blocks (one-person sessions are left out, saying so)."""
     trials = require_frame(trials, "trials")
     blocks = require_frame(blocks, "blocks")
     keys = ["session_id", "block"]
@@ -271,6 +272,7 @@ def _experimental_pickups(
         bad = trials.loc[orphan, keys].drop_duplicates().head(5).to_dict("records")
         raise InputError(f"trials: (session_id, block) not in blocks: {bad}")
     exp = blocks.loc[blocks["phase"] == "experimental", [*keys, "actor_A", "actor_B"]]
+    exp = pair_blocks(exp, analysis)
     t = trials.merge(exp, on=keys, how="inner")
     side = t["pickup_side"]
     bad_side = side.notna() & ~side.isin(["A", "B"])
@@ -383,7 +385,7 @@ def division_of_labour(
        pct_1  division_of_labour
     0  100.0               100.0
     """
-    t, exp = _experimental_pickups(trials, blocks)
+    t, exp = _experimental_pickups(trials, blocks, "division of labour")
     pairs = _session_actors(exp)
     counts = (
         t.groupby(["session_id", "pickup_actor"]).size().rename("n").reset_index()
@@ -477,7 +479,7 @@ def pass_percentages(
     0             h1      50.0
     1          papa1       0.0
     """
-    t, exp = _experimental_pickups(trials, blocks, extra=["passed"])
+    t, exp = _experimental_pickups(trials, blocks, "pass percentages", extra=["passed"])
     participants = require_frame(participants, "participants")
     require_columns(participants, "participants", ["participant_id", "kind"])
     try:

@@ -130,7 +130,7 @@ def test_the_single_person_log_with_a_restarting_clock_in_millimetres():
     ds = _import("reach")
     hand = ds.frames[ds.frames["point"] == "hand_A"]
     assert hand["time"].is_monotonic_increasing  # four trials laid end to end
-    assert ds.trials["appear_time"].tolist() == pytest.approx([0.0, 1.6, 3.2, 4.8])
+    assert ds.trials["appear_time"].tolist() == pytest.approx([0.0, 1.8, 3.6, 5.4])
     assert hand["y"].min() == pytest.approx(0.15, abs=0.002)  # 150 mm with a decimal comma
     assert ds.blocks["actor_A"].tolist() == ["P07"] and ds.blocks["actor_B"].isna().all()
     assert set(ds.frames["point"]) == {"hand_A", "extra_object"}
@@ -145,7 +145,7 @@ def test_a_clock_restarting_without_the_mapping_saying_so_is_an_error(copy):
     with pytest.raises(
         InputError,
         match=r"reach_P07.tsv: trial 2 of session P07 block 1 starts at 0 s, before trial 1 "
-        r"\(.*reach_P07.tsv\) ended at 1.59 s: a clock that restarts every trial\? Set "
+        r"\(.*reach_P07.tsv\) ended at 1.79 s: a clock that restarts every trial\? Set "
         r'\[time\] restarts = "trial"',
     ):
         import_wide(_logs("reach", folder), folder / "map.toml")

@@ -220,13 +220,12 @@ def test_wrong_type(example_copy):
 
 def test_nan_in_required_field(example_copy):
     def bad(df):
-        df.loc[[0, 2], "arm_length_m"] = "NaN"
+        df.loc[[0, 2], "kind"] = "NaN"
 
     edit_csv(example_copy, "participants.csv", bad)
     found = errors(example_copy)
     assert any(
-        "column 'arm_length_m', rows 1, 3" in e and "missing value in a required field" in e
-        for e in found
+        "column 'kind', rows 1, 3" in e and "missing value in a required field" in e for e in found
     )
 
 

@@ -9,6 +9,8 @@ import pandas as pd
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from papa_analysis.coverage import one_person_sessions
+from papa_analysis.errors import NotIdentifiableError
 from papa_analysis.io.dataset import Dataset
 from papa_analysis.report.render import PAGE_WIDTH_IN
 
@@ -29,6 +31,15 @@ def sessions_of(dataset: Dataset, *conditions: str) -> list[str]:
     """Session ids in the given conditions."""
     s = dataset.sessions
     return s.loc[s["condition"].isin(conditions), "session_id"].astype(str).tolist()
+
+
+def require_two_actors(dataset: Dataset) -> None:
+    """Stop an analysis of pairs on a dataset whose every session has one actor."""
+    alone = one_person_sessions(dataset.blocks)
+    if alone and len(alone) == dataset.blocks["session_id"].nunique():
+        raise NotIdentifiableError(
+            "needs two actors: every session of the dataset has one (blocks.actor_B is empty)"
+        )
 
 
 def new_axes(

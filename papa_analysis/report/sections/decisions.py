@@ -18,7 +18,13 @@ from papa_analysis.model import DecisionParams
 from papa_analysis.paper_results import finding
 from papa_analysis.report.document import Code, Comparison, Figure, Section, Table, Text
 from papa_analysis.report.runner import Context, SessionWork, Stage
-from papa_analysis.report.sections._common import by_session, join_tables, sessions_of, verdict
+from papa_analysis.report.sections._common import (
+    by_session,
+    join_tables,
+    require_two_actors,
+    sessions_of,
+    verdict,
+)
 from papa_analysis.schema import STUDY_PHASES
 
 #: What the paper's final tree of each decision holds: for every group, the final tree must
@@ -58,6 +64,7 @@ DECISION_TABLES = SessionWork("decision-tables", _session_tables, conditions=("H
 
 def hhi_table(dataset: Dataset, ctx: Context, decision: str) -> pd.DataFrame:
     """The HHI decision table of ``decision``, as ``decision_table`` builds it whole."""
+    require_two_actors(dataset)
     if not sessions_of(dataset, "HHI"):
         raise NotIdentifiableError("the dataset has no HHI sessions")
     parts = ctx.session_results(DECISION_TABLES)

@@ -7,9 +7,16 @@ import warnings
 from typing import Any
 
 import numpy as np
+import pandas as pd
 from scipy import stats
 
-from papa_analysis.coverage import no_block, sessions_without_phase, warn_left_out
+from papa_analysis.coverage import (
+    ONE_ACTOR,
+    no_block,
+    one_person_sessions,
+    sessions_without_phase,
+    warn_left_out,
+)
 from papa_analysis.errors import NotIdentifiableError
 from papa_analysis.heatmaps import (
     Signatures,
@@ -36,6 +43,7 @@ from papa_analysis.report.sections._common import (
     fmt_p,
     join_tables,
     new_axes,
+    require_two_actors,
     sessions_of,
     verdict,
 )
@@ -58,6 +66,7 @@ def _mean(group: str) -> str:
 
 
 def _require_hai(dataset: Dataset) -> None:
+    require_two_actors(dataset)
     if not sessions_of(dataset, "HAI-deception", "HAI-informed"):
         raise NotIdentifiableError(
             "the dataset has no HAI sessions, so there is nothing to compare the HHI pairs with"
@@ -245,13 +254,12 @@ def _session_trajectories(one: Dataset, ctx: Context) -> dict[str, Any]:
     """One session's Figure 8 histogram and frame rows, and its pair and actor signatures
     (None for a session without an experimental block, which the EMDs leave out)."""
     usable = not sessions_without_phase(one.blocks, STUDY_PHASES)
+    pair = usable and not one_person_sessions(one.blocks)
     return {
         "heatmap": trajectory_histogram(one.frames, bins="figure8", geometry=one.geometry),
         "rows": len(one.frames),
-        **{
-            level: dataset_signatures(one, level=level, phases=STUDY_PHASES) if usable else None
-            for level in ("pair", "actor")
-        },
+        "pair": dataset_signatures(one, level="pair", phases=STUDY_PHASES) if pair else None,
+        "actor": dataset_signatures(one, level="actor", phases=STUDY_PHASES) if usable else None,
     }
 
 
@@ -290,17 +298,22 @@ def build_trajectories(dataset: Dataset, ctx: Context, section: Section) -> None
         ),
         Table("heatmap_panels", panels, "Sessions and frame rows behind each heat map."),
     )
-    unusable = sorted(sid for sid, p in parts if p["pair"] is None)
+    unusable = sorted(sid for sid, p in parts if p["actor"] is None)
     warn_left_out("signatures", "session", unusable, no_block(STUDY_PHASES))
-    usable = [p for p in by_session(parts) if p["pair"] is not None]
+    alone = sorted(sid for sid, p in parts if p["actor"] is not None and p["pair"] is None)
+    warn_left_out("pair signatures", "session", alone, ONE_ACTOR)
+    usable = [p for p in by_session(parts) if p["actor"] is not None]
     if not usable:
         raise NotIdentifiableError("no session has an experimental block to take signatures of")
-    pair_sig, actor_sig = (
-        _joined_signatures([p[level] for p in usable]).without_empty()
-        for level in ("pair", "actor")
-    )
+    actor_sig = _joined_signatures([p["actor"] for p in usable]).without_empty()
+    pair_parts = [p["pair"] for p in usable if p["pair"] is not None]
+    pair_sig = _joined_signatures(pair_parts).without_empty() if pair_parts else None
     engine = {"jobs": ctx.jobs, "executor": ctx.executor, "progress": False}
-    pairs = pairwise_emd(pair_sig, within=("condition", "block"), **engine)
+    pairs = (
+        pairwise_emd(pair_sig, within=("condition", "block"), **engine)
+        if pair_sig is not None
+        else pd.DataFrame()
+    )
     # Actors are compared only with actors standing on the same side in the same block: in
     # HHI half the humans of a block stand on each side, while every HAI human starts on
     # side A, so comparing across sides would make HHI look variable by design alone.

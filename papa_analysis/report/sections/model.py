@@ -63,8 +63,8 @@ def build_task(dataset: Dataset, ctx: Context, section: Section) -> None:
         Figure(
             "fig3_task_layout",
             fig,
-            "Appearance box, the five targets and both rest positions of this dataset "
-            "(cf. Figure 3).",
+            f"Appearance box, the {len(dataset.geometry.targets)} target(s) and both rest "
+            "positions of this dataset (cf. Figure 3).",
         ),
         Table("task_layout_places", places, "Centre of each place drawn (m).", "{:.3f}"),
     )

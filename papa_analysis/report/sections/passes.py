@@ -14,7 +14,7 @@ from papa_analysis.paper_results import finding, value
 from papa_analysis.report.document import Comparison, Figure, Section, Table, Text
 from papa_analysis.report.figures import MIN_UNITS, gap_figure
 from papa_analysis.report.runner import Context, Stage
-from papa_analysis.report.sections._common import sessions_of, verdict
+from papa_analysis.report.sections._common import require_two_actors, sessions_of, verdict
 
 
 def _paper_sides() -> dict[str, dict[str, object]]:
@@ -25,6 +25,7 @@ def _paper_sides() -> dict[str, dict[str, object]]:
 
 def build(dataset: Dataset, ctx: Context, section: Section) -> None:
     """Cluster each HHI pair's pass locations per passing side."""
+    require_two_actors(dataset)
     hhi = sessions_of(dataset, "HHI")
     if not hhi:
         raise NotIdentifiableError("the dataset has no HHI sessions")

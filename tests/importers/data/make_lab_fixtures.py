@@ -105,13 +105,14 @@ def reach() -> None:
     rng = np.random.default_rng(7)
     rows = []
     for trial in range(1, 5):
-        t = np.arange(0.0, 1.6, 0.01)
-        s = np.clip(t / 0.8, 0, 1)
-        back = np.clip((t - 0.8) / 0.8, 0, 1)
+        t = np.arange(0.0, 1.8, 0.01)  # at rest for 0.1 s before the reach and after
+        s = np.clip((t - 0.1) / 0.8, 0, 1)
+        back = np.clip((t - 0.9) / 0.8, 0, 1)
         jerk = lambda u: 10 * u**3 - 15 * u**4 + 6 * u**5  # noqa: E731
         start, goal = np.array([0.30, 0.15]), np.array([0.55 + 0.05 * trial, 0.35])
         xy = start + np.outer(jerk(s) - jerk(back), goal - start)
-        z = 0.03 + 0.08 * np.sin(np.pi * s) + 0.08 * np.sin(np.pi * back)
+        # the lift follows the same minimum-jerk timing, so the hand is still at both ends
+        z = 0.03 + 0.08 * np.sin(np.pi * jerk(s)) + 0.08 * np.sin(np.pi * jerk(back))
         table = np.column_stack([xy, z]) + rng.normal(0, 3e-4, (t.size, 3))
         world = _world("reach.toml", table)
         obj = _world("reach.toml", np.tile([*goal, 0.04], (t.size, 1)))
