@@ -660,7 +660,7 @@ def _participants(m: Mapping, actors: list[str]) -> pd.DataFrame:
             out[f.name] = spec.values[f.name]
         elif column in present:
             out[f.name] = raw[column].str.strip().replace("", None)
-        elif f.required:
+        elif f.required or f.name in spec.columns:  # a column the mapping names must exist
             raise InputError(
                 f"{where} has no column {column!r} for participants.{f.name}"
                 f"{closest(column, present)}; map it in [participants.columns]"

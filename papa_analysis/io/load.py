@@ -33,6 +33,8 @@ from papa_analysis.io.plausibility import (
     check_completeness,
     check_conditions,
     check_rates,
+    check_recording,
+    check_side_b,
     check_targets,
     check_trial_events,
 )
@@ -306,9 +308,14 @@ def typed_tables(dataset: Dataset) -> tuple[dict[str, pd.DataFrame], list[Proble
         return typed, problems
     origins = {n: Origin.single("") for n in typed}
     small = {n: t for n, t in typed.items() if n != "frames"}
-    problems += _small_table_checks(small, origins, dataset.meta.geometry)
+    problems += _single_table_checks(small, origins, dataset.meta.geometry)
+    problems += _small_table_checks(small, origins)
     problems += check_keys(typed, table_schema("frames"), origins["frames"])
     problems += check_frames(typed["frames"], dataset.meta.geometry, origins["frames"])
+    problems += check_side_b(typed["frames"], typed["blocks"], origins["frames"])
+    problems += check_recording(
+        typed["frames"], dataset.meta.geometry, dataset.meta.nominal_rate_hz, ""
+    )
     if not any(p.severity == "error" for p in problems):
         spans = trial_spans(typed["frames"])
         problems += _completeness_checks(small, spans, origins, dataset.meta.nominal_rate_hz)
@@ -381,9 +388,10 @@ def scan_dataset(
             table = table.reset_index(drop=True)
         if table is not None:
             tables[name], origins[name] = table, origin
+    problems += _single_table_checks(tables, origins, descriptor.meta.geometry)
     small_ok = not any(p.severity == "error" for p in problems)
     if small_ok:
-        problems += _small_table_checks(tables, origins, descriptor.meta.geometry)
+        problems += _small_table_checks(tables, origins)
         small_ok = not any(p.severity == "error" for p in problems)
     frames = _scan_frames(
         folder, descriptor, sessions, columns, fast, tables if small_ok else None, keep_frames
@@ -433,6 +441,10 @@ def _scan_frames(
             origin = Origin.single(rel)
             problems += check_keys({**tables, "frames": part}, table_schema("frames"), origin)
             problems += check_frames(part, descriptor.meta.geometry, origin)
+            if "blocks" in tables:
+                problems += check_side_b(part, tables["blocks"], origin)
+            meta = descriptor.meta
+            problems += check_recording(part, meta.geometry, meta.nominal_rate_hz, rel)
         spans.append(trial_spans(part))
         session = descriptor.resources["frames"].session_of(rel) or ""
         rates.append((rel, session, median_rate_hz(part)))
@@ -514,18 +526,27 @@ def merge_across_files(problems: list[Problem]) -> list[Problem]:
     return out
 
 
-def _small_table_checks(
+def _single_table_checks(
     tables: Mapping[str, pd.DataFrame], origins: Mapping[str, Origin], geometry: TaskGeometry
 ) -> list[Problem]:
+    """Checks that read one table alone: they run even when another table has errors."""
     problems: list[Problem] = []
-    for name in tables:
-        problems += check_keys(tables, table_schema(name), origins[name])
     if "blocks" in tables:
         problems += check_actors(tables["blocks"], origins["blocks"])
     if "trials" in tables:
         problems += check_targets(tables["trials"], geometry, origins["trials"])
     if "sessions" in tables:
         problems += check_conditions(tables["sessions"], origins["sessions"])
+    return problems
+
+
+def _small_table_checks(
+    tables: Mapping[str, pd.DataFrame], origins: Mapping[str, Origin]
+) -> list[Problem]:
+    """The keys between the small tables: only once every one of them has parsed."""
+    problems: list[Problem] = []
+    for name in tables:
+        problems += check_keys(tables, table_schema(name), origins[name])
     return problems
 
 

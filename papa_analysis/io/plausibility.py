@@ -18,6 +18,7 @@ import pandas as pd
 from papa_analysis.geometry import TaskGeometry
 from papa_analysis.io.checks import Origin, close_matches
 from papa_analysis.io.problems import Problem
+from papa_analysis.io.recording import RECORDING_CHECKS, TRIAL_KEY, recording_findings
 from papa_analysis.schema import STUDY_CONDITIONS
 
 #: Warning checks a user may silence, and what each one flags.
@@ -27,12 +28,24 @@ PLAUSIBILITY_CHECKS: dict[str, str] = {
     "time-jump": "one gap between consecutive samples far longer than the sampling interval",
     "sampling-rate": "a session sampled at a rate far from the other sessions'",
     "condition-label": "a session whose condition is not one of the study's three",
+    **RECORDING_CHECKS,
+}
+#: What to look at in the dataset, per recording check (the importer names mapping keys).
+REMEDIES: dict[str, str] = {
+    "hand-side": "are hand_A and hand_B swapped in frames.point, or blocks.actor_A and actor_B?",
+    "hands-one-side": "frames.y must run from side A's edge to side B's",
+    "rest-height": "frames.z must be the height above the table top, in metres",
+    "rate-nominal": (
+        "are frames.time in seconds, and is datapackage.json papa.sampling.nominal_rate_hz right?"
+    ),
+    "repeated-samples": (
+        "a partner's hand replicated over the network at a lower rate than the log's?"
+    ),
 }
 #: Event columns of trials in the order a trial's events happen.
 EVENT_ORDER = ("appear_time", "pickup_time", "release_time", "receive_time", "place_time")
 #: A session whose median rate differs from the dataset's median by more than this factor.
 RATE_FACTOR = 1.5
-TRIAL_KEY = ["session_id", "block", "trial"]
 #: An event may fall this many nominal sample intervals outside its trial's frames: events
 #: happen between samples, and sample times jitter (the simulator's by a few percent).
 EVENT_SLACK_SAMPLES = 2
@@ -191,6 +204,40 @@ def check_actors(blocks: pd.DataFrame, origin: Origin) -> list[Problem]:
         same & blocks["actor_A"].notna().to_numpy(),
         "the same participant stands on both sides of the block",
         blocks["actor_A"].to_numpy(),
+    )
+    return [] if found is None else [found]
+
+
+def check_recording(
+    frames: pd.DataFrame, geometry: TaskGeometry, nominal_rate_hz: float, file: str
+) -> list[Problem]:
+    """The recording findings of :mod:`papa_analysis.io.recording` on a dataset's frames
+    (one file of them), as warnings naming the sessions."""
+    if frames.empty or not {"point", "time", "x", "y", "z"} <= set(frames.columns):
+        return []
+    frames = frames.sort_values([*TRIAL_KEY, "point", "time"], kind="stable")
+    labels = frames[TRIAL_KEY].drop_duplicates()
+    labels = labels.assign(label="session " + labels["session_id"].astype(str))
+    found = recording_findings(frames, labels, geometry, nominal_rate_hz, REMEDIES)
+    return [Problem("frames", file, f.message, severity="warning", check=f.check) for f in found]
+
+
+def check_side_b(frames: pd.DataFrame, blocks: pd.DataFrame, origin: Origin) -> list[Problem]:
+    """Side B's hand tracked in a block with nobody on side B (a one-person block)."""
+    if not {"actor_B", "session_id", "block"} <= set(blocks.columns) or frames.empty:
+        return []
+    alone = blocks.loc[blocks["actor_B"].isna(), ["session_id", "block"]]
+    if alone.empty:
+        return []
+    hand_b = (frames["point"].astype(object) == "hand_B").to_numpy()
+    in_alone = _keys(frames, ["session_id", "block"]).isin(_keys(alone, ["session_id", "block"]))
+    found = origin.locate(
+        "frames",
+        "point",
+        hand_b & in_alone,
+        "hand_B is tracked in a block with no actor on side B (blocks.actor_B is empty): "
+        "name the block's actor_B, or leave the point out",
+        frames["point"].to_numpy(),
     )
     return [] if found is None else [found]
 

@@ -186,7 +186,9 @@ def test_bad_inputs(example):
     with pytest.raises(InputError, match=r"trials lacks column\(s\) \['appear_time'\]"):
         pickup_decisions(example.with_tables(trials=example.trials.drop(columns=["appear_time"])))
     bad = example.trials.assign(color="X")
-    with pytest.raises(InputError, match="unknown colour"):
+    with pytest.raises(
+        InputError, match=r"names target\(s\) \['X'\] the dataset's geometry does not"
+    ):
         pickup_decisions(example.with_tables(trials=bad))
     with pytest.raises(InputError, match="no trial was picked up"):
         pass_decisions(_nobody_picks_up(example))
@@ -212,9 +214,9 @@ def _nobody_picks_up(ds):
 
 
 def test_participant_problems(example):
-    people = example.participants.drop(columns=["arm_length_m"])
-    with pytest.raises(InputError, match=r"participants lacks column\(s\) \['arm_length_m'\]"):
-        pickup_decisions(example.with_tables(participants=people))
+    unmeasured = example.participants.drop(columns=["arm_length_m"])
+    table = pickup_decisions(example.with_tables(participants=unmeasured))
+    assert table[["arm_length_A", "arm_length_B"]].isna().all().all()  # kept, as unmeasured
     stranger = example.blocks.copy()
     stranger.loc[0, "actor_A"] = "P99"
     with pytest.raises(InputError, match=r"actor\(s\) \['P99'\] are not in the participants"):

@@ -323,7 +323,7 @@ def test_a_rate_far_from_nominal_and_a_rate_changing_within_a_trial(copy):
     _edit(folder / "map.toml", "nominal_rate_hz = 72", "nominal_rate_hz = 120")
     found = _warnings("unity2p", folder)
     assert len(found) == 1 and found[0].startswith(
-        "6 trial track(s) are sampled at 72 to 72 Hz, more than 20% from the nominal 120 Hz, "
+        "6 trial track(s) are sampled at 72 Hz, more than 20% from the nominal 120 Hz, "
         "in table_S01_A.csv:"
     )
     _edit(folder / "map.toml", "nominal_rate_hz = 120", "nominal_rate_hz = 72")
@@ -350,8 +350,7 @@ def test_a_network_replicated_partner_hand(copy):
     (folder / "table_S01_B.csv").unlink()
     found = _warnings("unity2p", folder)
     assert found == [
-        "hand_B repeats its previous position exactly in 50% to 50% of its samples while it "
-        "moves, in "
+        "hand_B repeats its previous position exactly in 50% of its samples while it moves, in "
         "table_S01_A.csv: a partner's hand replicated over the network at a lower rate than "
         "the log's?"
     ]

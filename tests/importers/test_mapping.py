@@ -114,7 +114,10 @@ def test_transform_round_trip_and_units():
         (lambda d: d["trials"]["outcome"].update(when="Place"), "'outcome' is not a time"),
         (lambda d: d["trials"]["color"].update(value="G"), "needs exactly one of column and value"),
         (lambda d: d["trials"]["color"].update(map="M"), "map must be a table"),
-        (lambda d: d["participants"].pop("file"), r"\[participants\] file is missing"),
+        (
+            lambda d: d["participants"].pop("file"),
+            r"\[participants\] columns name a file's columns: give the file too",
+        ),
         (
             lambda d: d["participants"]["columns"].update(height="H"),
             r"unknown key 'height'.*closest: 'height_m'",

@@ -18,7 +18,7 @@ from papa_analysis.errors import LeftOutWarning, NotIdentifiableError
 from papa_analysis.events import movement_segments
 from papa_analysis.heatmaps import dataset_signatures, trajectory_histogram
 from papa_analysis.importers import import_wide
-from papa_analysis.io import load_dataset, save_dataset, validate_dataset
+from papa_analysis.io import load_dataset, save_dataset, validate_dataset, validate_tables
 from papa_analysis.kinematics import segment_profiles
 from papa_analysis.report import build_report
 from papa_analysis.report.study import STAGES
@@ -107,3 +107,18 @@ def test_papa_commands_run_on_the_one_person_log(reach, tmp_path, capsys):
     assert "8 movements profiled" in said
     assert "1 heat map(s)" in said  # side A only: nobody stood on side B
     assert len(pd.read_csv(tmp_path / "p.csv")) == 8
+
+
+def test_side_b_tracked_in_a_one_person_block_is_an_error():
+    ds = load_dataset(EXAMPLE)
+    first = ds.blocks["session_id"] == ds.blocks["session_id"].iloc[0]
+    blocks = ds.blocks.assign(actor_B=ds.blocks["actor_B"].where(~first))
+    found = validate_tables(ds.with_tables(blocks=blocks))
+    assert [(p.table, p.column, p.message) for p in found] == [
+        (
+            "frames",
+            "point",
+            "hand_B is tracked in a block with no actor on side B (blocks.actor_B is empty): "
+            "name the block's actor_B, or leave the point out",
+        )
+    ]

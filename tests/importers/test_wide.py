@@ -251,6 +251,7 @@ def test_participants_file_problems(lab):
     _edit(lab / "participants.csv", "P04,", "P99,")
     with pytest.raises(InputError, match=r"lacks the actor\(s\) \['P04'\] named in the logs"):
         _run(lab)
+    _edit(lab / "participants.csv", "P99,", "P04,")
     _edit(lab / "participants.csv", "Arm (cm)", "Arm")
     with pytest.raises(
         InputError,

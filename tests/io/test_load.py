@@ -288,7 +288,7 @@ def test_positions_in_other_units_get_a_hint(example_copy, scale, unit):
     ("rel", "column", "value", "expected"),
     [
         ("participants.csv", "kind", "robot", "one of ['human', 'agent']"),
-        ("trials.csv", "color", "P", "one of ['M', 'Y', 'G', 'B', 'R']"),
+        ("trials.csv", "color", "P", "not one of the dataset's targets ['M', 'Y', 'G', 'B', 'R']"),
     ],
 )
 def test_value_outside_enum(example_copy, rel, column, value, expected):
@@ -297,9 +297,7 @@ def test_value_outside_enum(example_copy, rel, column, value, expected):
 
     edit_csv(example_copy, rel, bad)
     found = errors(example_copy)
-    assert any(
-        f"column '{column}', row 2: value '{value}' — expected {expected}" in e for e in found
-    )
+    assert any(f"column '{column}', row 2: value '{value}'" in e and expected in e for e in found)
 
 
 def test_empty_table(example_copy):

@@ -146,8 +146,13 @@ def test_session_at_another_sampling_rate(example, tmp_path):
         trials.loc[t2, col] = trials.loc[t2, col] * 3
     out = save_dataset(example.with_tables(frames=frames, trials=trials), tmp_path / "d")
     problems = validate_dataset(out)
-    assert [p.check for p in problems] == ["sampling-rate", "sampling-rate"]
-    assert "session S02 is sampled at 23.3 Hz" in str(problems[1])
+    # against the nominal rate (the recording check) and against the other sessions
+    assert [p.check for p in problems] == ["rate-nominal", "sampling-rate", "sampling-rate"]
+    assert (
+        "18 trial track(s) are sampled at 23.3 Hz, more than 20% from the nominal 70 Hz, in "
+        "session S02" in str(problems[0])
+    )
+    assert "session S02 is sampled at 23.3 Hz" in str(problems[2])
 
 
 def test_descriptor_missing_a_table_names_it(example, tmp_path):

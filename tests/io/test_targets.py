@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 import re
 from dataclasses import replace
+from pathlib import Path
 
 import pytest
 
@@ -13,11 +14,13 @@ from papa_analysis.errors import InputError
 from papa_analysis.events import movement_segments
 from papa_analysis.geometry import TaskGeometry
 from papa_analysis.heatmaps import plot_heatmap, trajectory_histogram
+from papa_analysis.importers.mapping import read_mapping
 from papa_analysis.io import load_dataset, save_dataset, validate_dataset, validate_tables
 from papa_analysis.report import build_report
 from papa_analysis.report.study import STAGES
 from tests.conftest import EXAMPLE
 
+ROOT = Path(__file__).resolve().parents[2]
 #: The example's three colours become three cubes at the same places.
 CUBES = {"M": "cube_near_B", "G": "cube-mid", "R": "cube.3"}
 
@@ -79,3 +82,13 @@ def test_figures_draw_the_datasets_own_three_targets(three_cubes, tmp_path):
     assert [f"target {c}" in places for c in CUBES.values()] == [True] * 3
     assert "target Y" not in places
     assert "the 3 target(s)" in (tmp_path / "report" / "report.md").read_text()
+
+
+def test_a_mapping_describes_a_three_cube_task(tmp_path):
+    text = (ROOT / "examples" / "mappings" / "unity.toml").read_text()
+    text += (
+        "\n[geometry]\ntargets = { cube1 = [1.5, 0.2], cube2 = [1.5, 0.45], cube3 = [1.5, 0.7] }\n"
+    )
+    path = tmp_path / "map.toml"
+    path.write_text(text.replace("../../tests/", str(ROOT / "tests") + "/"))
+    assert list(read_mapping(path).geometry.targets) == ["cube1", "cube2", "cube3"]
