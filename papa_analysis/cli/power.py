@@ -33,6 +33,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     parser.add_argument("--seed", type=int, default=0, help="root seed (default 0)")
     parser.add_argument(
+        "--actors",
+        type=Path,
+        default=None,
+        metavar="ACTORS.toml",
+        help="draw the simulated humans from this actors file's population (papa calibrate) "
+        "instead of the default population",
+    )
+    parser.add_argument(
         "--out",
         type=Path,
         default=None,
@@ -63,16 +71,19 @@ def run(args: argparse.Namespace) -> int:
     from papa_analysis.io.files import write_atomically, write_csv
     from papa_analysis.parallel import open_executor
     from papa_analysis.power import TESTS, plot_power_curve, study_power
+    from papa_analysis.simulate import read_actors
 
     sizes = parse_sizes(args.pairs)
     out = args.out if args.out is not None else Path(f"power-{args.test}")
     if not out.parent.exists():
         raise InputError(f"--out: the folder {out.parent} does not exist")
+    config = None if args.actors is None else read_actors(args.actors).study_config()
     with open_executor(args.scheduler) as executor:
         result = study_power(
             args.test,
             sizes,
             args.replicates,
+            config=config,
             random_state=args.seed,
             jobs=args.jobs,
             executor=executor,
@@ -87,7 +98,8 @@ def run(args: argparse.Namespace) -> int:
         lambda p: ax.figure.savefig(p, format="png", dpi=150, bbox_inches="tight"),
     )
     plt.close(ax.figure)
-    print(f"power of {args.test}: {TESTS[args.test].title} (seed {args.seed})")
+    population = "default population" if args.actors is None else f"humans from {args.actors}"
+    print(f"power of {args.test}: {TESTS[args.test].title} (seed {args.seed}, {population})")
     print(result.summary.to_string(index=False, float_format=lambda v: f"{v:.3f}"))
     print(f"wrote {out}/power.csv, replicates.csv and power_curve.png")
     return 0

@@ -286,6 +286,36 @@ class Actors:
             raise InputError("Actors.of: no human among the participants to take a population over")
         return cls(dict(participants), population_of(humans), source)
 
+    def study_config(self, config: Any = None) -> Any:
+        """A study configuration whose humans are drawn from this file's population.
+
+        New people, not twins: for power analyses and other designs than the calibrated
+        study's (:func:`~papa_analysis.simulate.simulate_twins` replays the study's own
+        people). PAPA, the protocol, the geometry and the per-condition ``sigma_s`` shift
+        stay those of ``config``: the population is taken over every calibrated human, and
+        the shift keeps the HAI-informed condition's effect on top of it.
+
+        Parameters
+        ----------
+        config : StudyConfig, optional
+            The configuration to start from (default :class:`StudyConfig`).
+
+        Returns
+        -------
+        StudyConfig
+
+        Examples
+        --------
+        >>> actors = Actors.of({"p1": replace(papa_actor(), kind="human")})
+        >>> type(actors.study_config().population).__name__
+        'FittedPopulation'
+        """
+        from papa_analysis.simulate.study import StudyConfig
+
+        base = StudyConfig() if config is None else config
+        require_instance(base, "Actors.study_config: config", StudyConfig, "a StudyConfig")
+        return replace(base, population=self.population)
+
     @classmethod
     def from_simulated(cls, dataset: Any) -> Actors:
         """The true actors of a simulated dataset, from its provenance.

@@ -69,6 +69,18 @@ def test_a_fitted_population_plugs_into_a_study_config(actors):
     assert set(ds.participants["kind"]) == {"human"}
 
 
+def test_study_config_draws_new_people_from_the_population(actors):
+    config = actors.study_config(TINY)
+    assert config.population is actors.population
+    assert config.protocol == TINY.protocol and config.papa == TINY.papa
+    ds = simulate_study(n_hhi=1, n_deception=0, n_informed=0, random_state=1, config=config)
+    twins = set(actors.participants.values())
+    drawn = set(Actors.from_simulated(ds).participants.values())
+    assert not twins & drawn  # new people, not the calibrated ones
+    with pytest.raises(InputError, match=r"Actors\.study_config: config: expected a StudyConfig"):
+        actors.study_config("default")
+
+
 def _edited(actors, tmp_path, old, new, count=1):
     text = actors_toml(actors)
     assert old in text, old
