@@ -21,7 +21,7 @@ def plot_power_curve(
     xlabel: str = "pairs per condition",
     ax: Axes | None = None,
 ) -> Plot:
-    """Draw power against ``n`` with ±2 Monte-Carlo standard errors.
+    """Draw power against ``n`` with ±2 Monte-Carlo standard errors, cut at 0 and 1.
 
     Parameters
     ----------
@@ -59,7 +59,10 @@ def plot_power_curve(
     require_columns(summary, "plot_power_curve: summary", columns)
     ax = axes_or_new(ax, (5.5, 3.8))
     rows = summary.sort_values("n")
-    ax.errorbar(rows["n"], rows["power"], yerr=2 * rows["mc_se"], marker="o", color="k", capsize=3)
+    # a power is a share: its bars end at 0 and 1 even where the normal approximation doesn't
+    low = rows["power"] - (rows["power"] - 2 * rows["mc_se"]).clip(lower=0.0)
+    high = (rows["power"] + 2 * rows["mc_se"]).clip(upper=1.0) - rows["power"]
+    ax.errorbar(rows["n"], rows["power"], yerr=[low, high], marker="o", color="k", capsize=3)
     if target is not None:
         ax.axhline(target, color="0.5", linestyle="--", linewidth=1)
     counts = sorted(set(rows["replicates"]))

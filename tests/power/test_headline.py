@@ -65,5 +65,9 @@ def test_power_curve_figure():
     ax = plot_power_curve(summary, title="t").ax
     assert ax.get_xlabel() == "pairs per condition"
     assert list(ax.get_xticks()) == [4, 10]
+    # the bars are ±2 SE, cut at 1: 0.9 + 0.14 would pass it
+    bars = ax.containers[0].lines[2][0].get_segments()
+    ends = [float(v) for seg in bars for v in (seg[0][1], seg[1][1])]
+    assert ends == pytest.approx([0.02, 0.38, 0.76, 1.0])
     with pytest.raises(InputError, match="lacks column"):
         plot_power_curve(summary.drop(columns="mc_se"))
