@@ -117,7 +117,7 @@ def test_cli_pdf_without_a_browser_says_how_to_get_one(tmp_path, monkeypatch, ca
     assert main(args) == 1
     err = capsys.readouterr().err
     assert "--pdf" in err and "apt-get install chromium chromium-driver" in err
-    assert "no report written" in err and not (tmp_path / "r").exists()  # said before the work
+    assert "No report written" in err and not (tmp_path / "r").exists()  # said before the work
 
 
 def test_default_study_cache_is_reused(tmp_path, monkeypatch):
