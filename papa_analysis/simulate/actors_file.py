@@ -195,6 +195,10 @@ def population_of(humans: Iterable[ActorParams]) -> FittedPopulation:
     >>> population_of([replace(papa_actor(), kind="human")]).sd["movement"]["k_v"]
     0.0
     """
+    if isinstance(humans, (str, bytes, Mapping)) or not isinstance(humans, Iterable):
+        raise InputError(
+            f"population_of: expected one or more ActorParams, got {type(humans).__name__}"
+        )
     people = list(humans)
     if not people or not all(isinstance(a, ActorParams) for a in people):
         raise InputError("population_of: expected one or more ActorParams")

@@ -112,6 +112,6 @@ def test_import_prints_what_it_dropped_and_its_warnings(tmp_path, capsys):
         f"(keep-last): rows {n}"
     ) in err
     assert (
-        "papa import: warning: 6 trial track(s) are sampled at 72 to 72 Hz, more than 20% from "
+        "papa import: warning: 6 trial track(s) are sampled at 72 Hz, more than 20% from "
         "the nominal 50 Hz"
     ) in err
