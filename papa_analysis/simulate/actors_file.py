@@ -357,6 +357,27 @@ class Actors:
         return cls.of(people, source=dataset.meta.name)
 
 
+def _require_keys(
+    got: Iterable[str],
+    expected: Iterable[str],
+    where: str,
+    *,
+    optional: Iterable[str] = (),
+    kind: str = "key",
+    expected_text: str | None = None,
+) -> None:
+    """Refuse unknown keys and missing ones (but ``optional``), naming both at once."""
+    got, expected = set(got), set(expected)
+    unknown = sorted(got - expected)
+    missing = sorted(expected - got - set(optional))
+    if unknown or missing:
+        found = ([f"unknown {kind}(s) {unknown}"] if unknown else []) + (
+            [f"missing {kind}(s) {missing}"] if missing else []
+        )
+        tail = f"expected the keys {sorted(expected)}" if expected_text is None else expected_text
+        raise InputError(f"{where}: " + "; ".join(found) + f"; {tail}")
+
+
 def actor_from_dict(data: Any, where: str) -> ActorParams:
     """An :class:`ActorParams` from its dictionary (``ActorParams.to_dict`` or an actors
     file's participant table), every key checked.
@@ -388,17 +409,7 @@ def actor_from_dict(data: Any, where: str) -> ActorParams:
         raise InputError(f"{where}: expected a table of parameters, got {type(data).__name__}")
     optional = {"sex", "age"}
     expected = {f.name: PARTS.get(f.name) for f in fields(ActorParams)}
-    unknown = sorted(set(data) - set(expected))
-    missing = sorted(set(expected) - set(data) - optional)
-    if unknown or missing:
-        raise InputError(
-            f"{where}: "
-            + "; ".join(
-                ([f"unknown key(s) {unknown}"] if unknown else [])
-                + ([f"missing key(s) {missing}"] if missing else [])
-            )
-            + f"; expected the keys {sorted(expected)}"
-        )
+    _require_keys(data, expected, where, optional=optional)
     kwargs: dict[str, Any] = {}
     for name, cls in expected.items():
         if name not in data or (name in optional and data[name] is None):
@@ -440,16 +451,8 @@ def _part(value: Any, cls: type, where: str) -> Any:
     if not isinstance(value, Mapping):
         raise InputError(f"{where}: expected a table of {cls.__name__} fields, got {value!r}")
     names = {f.name: f.type for f in fields(cls)}
-    unknown, missing = sorted(set(value) - set(names)), sorted(set(names) - set(value))
-    if unknown or missing:
-        raise InputError(
-            f"{where}: "
-            + "; ".join(
-                ([f"unknown key(s) {unknown}"] if unknown else [])
-                + ([f"missing key(s) {missing}"] if missing else [])
-            )
-            + f"; expected the {cls.__name__} keys {sorted(names)}"
-        )
+    expected_text = f"expected the {cls.__name__} keys {sorted(names)}"
+    _require_keys(value, names, where, expected_text=expected_text)
     kwargs = {}
     for name, kind in names.items():
         v = value[name]
@@ -468,17 +471,7 @@ def _part(value: Any, cls: type, where: str) -> Any:
 def _check_keys(table: Any, expected: Mapping[str, Any], where: str) -> None:
     if not isinstance(table, Mapping):
         raise InputError(f"{where}: expected a table, got {type(table).__name__}")
-    unknown = sorted(set(table) - set(expected))
-    missing = sorted(set(expected) - set(table))
-    if unknown or missing:
-        raise InputError(
-            f"{where}: "
-            + "; ".join(
-                ([f"unknown key(s) {unknown}"] if unknown else [])
-                + ([f"missing key(s) {missing}"] if missing else [])
-            )
-            + f"; expected the keys {sorted(expected)}"
-        )
+    _require_keys(table, expected, where)
     for key, sub in expected.items():
         if sub is not None:
             _check_keys(table[key], sub, f"{where}.{key}")
@@ -549,16 +542,13 @@ def read_actors(path: str | Path) -> Actors:
         "participants": None,
         "population": None,
     }
-    unknown, missing = sorted(set(data) - set(top)), sorted(set(top) - set(data))
-    if unknown or missing:
-        raise InputError(
-            f"{path}: "
-            + "; ".join(
-                ([f"unknown top-level key(s) {unknown}"] if unknown else [])
-                + ([f"missing top-level key(s) {missing}"] if missing else [])
-            )
-            + f"; an actors file has {sorted(top)}"
-        )
+    _require_keys(
+        data,
+        top,
+        str(path),
+        kind="top-level key",
+        expected_text=f"an actors file has {sorted(top)}",
+    )
     if data["format"] != FORMAT or data["version"] != VERSION:
         raise InputError(
             f"{path}: format/version must be {FORMAT!r}/{VERSION}, got "
