@@ -14,7 +14,8 @@ participant, with percentile intervals from a bootstrap over movements:
   ``exp(-c1 d) + c2`` is nearly linear in ``d``, and even its slope is not determined by a
   participant's movements) and are reported at the model's values, flagged
   ``fitted = False``;
-- ``heading_start_sd_rad``: the aiming error at the start of movements to the disc;
+- ``heading_start_sd_rad``: the aiming error at the start of movements to the disc that
+  began while the hand stood still since the disc appeared (or was released);
 - ``reaction_delay_s`` and ``reaction_delay_sd_s``: from the disc's appearance (or the
   coactor's release) to the onset of a still hand's movement to the disc, on the reaches
   whose hand was clearly nearer the disc than the coactor's (:data:`CLEAR_ADVANTAGE`);
@@ -289,9 +290,16 @@ def _collect(
     closest = np.where(kind == "arrival", ARRIVAL_MIN_DISTANCE_M, MIN_DISTANCE_M)
     heading = heading_stats(t, x, y, goals, DEFAULT.c1, DEFAULT.c2, closest)
     event = mine["event_time"].to_numpy(dtype=float)
-    timed = to_disc & np.isfinite(event) & (_advantage(mine, x, y, arms) >= CLEAR_ADVANTAGE)
+    # a reach that started while the hand had stood still since the disc appeared (or was
+    # released) aimed at the disc from its start; another reach to the disc may have begun
+    # as a movement elsewhere (its aim against the disc then overstated the aiming error by
+    # about 6 %)
+    triggered = to_disc & np.isfinite(event)
+    timed = triggered & (_advantage(mine, x, y, arms) >= CLEAR_ADVANTAGE)
     delays = np.array([_onset(t[j], x[j], y[j]) for j in np.flatnonzero(timed)]) - event[timed]
-    start_errors = np.array([_start_error(x[j], y[j], *goals[j]) for j in np.flatnonzero(to_disc)])
+    start_errors = np.array(
+        [_start_error(x[j], y[j], *goals[j]) for j in np.flatnonzero(triggered)]
+    )
     rest = np.array([geometry.rest(s) for s in mine["side"]], dtype=float).reshape(-1, 2)
     near = (kind == "arrival") & (np.hypot(*(goals - rest).T) <= REST_RADIUS_M)
     offsets = np.empty((0, 2))
@@ -312,7 +320,7 @@ def _collect(
         delays=delays,
         delay_owner=owner[timed],
         start_errors=start_errors,
-        start_owner=owner[to_disc],
+        start_owner=owner[triggered],
         rest_offsets=offsets,
         rest_owner=rest_owner,
     )
