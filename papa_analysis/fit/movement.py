@@ -263,6 +263,7 @@ def _participants(dataset: Any, participants: list[str] | None) -> list[str]:
 
 
 def _arm_lengths(dataset: Any) -> dict[str, float]:
+    """Every participant's arm length (m)."""
     table = dataset.participants
     return dict(
         zip(
@@ -334,8 +335,10 @@ def _advantage(
     tracked coactor hand: nobody to compete with)."""
     own = np.array([arms.get(str(pid), np.nan) for pid in mine["participant_id"]])
     other = np.array([arms.get(str(pid), np.nan) for pid in mine["coactor_id"]])
-    start = np.array([np.hypot(gx - xs[0], gy - ys[0]) for xs, ys, gx, gy in zip(
-        x, y, mine["goal_x"], mine["goal_y"], strict=True)])  # fmt: skip
+    goals = mine[["goal_x", "goal_y"]].to_numpy(dtype=float)
+    # the hand stood still from the event to the movement's first sample
+    first = np.array([(xs[0], ys[0]) for xs, ys in zip(x, y, strict=True)]).reshape(-1, 2)
+    start = np.hypot(*(goals - first).T)
     coactor = mine["coactor_distance"].to_numpy(dtype=float)
     return np.where(np.isfinite(coactor), coactor / other - start / own, np.inf)
 

@@ -115,11 +115,13 @@ def hand_movements(
     Movements
     """
     events = trial_events(dataset)
-    if "color" not in events.columns:
-        # events derived from the frames carry no colours: take them from the trials
+    missing = [c for c in ("color", "appear_time") if c not in events.columns]
+    if missing:
+        # events derived from the frames carry neither colours nor appearance times: take
+        # them from the trials
         keys = ["session_id", "block", "trial"]
-        colors = dataset.trials[[*keys, "color"]].astype({"session_id": "string"})
-        events = events.astype({"session_id": "string"}).merge(colors, on=keys, how="left")
+        extra = dataset.trials[[*keys, *missing]].astype({"session_id": "string"})
+        events = events.astype({"session_id": "string"}).merge(extra, on=keys, how="left")
     targets = dataset.geometry.targets
     frames = dataset.frames
     point = frames["point"].astype("string")

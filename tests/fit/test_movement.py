@@ -10,6 +10,7 @@ bias +2 % over 42 people at 60 trials).
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import fields
 
 import numpy as np
@@ -193,3 +194,18 @@ def test_close_calls_would_inflate_the_reaction_delays(study, fitted, monkeypatc
     assert (every["n_segments"] > clear["n_segments"]).all()
     shift = (every["estimate"] / clear["estimate"]).groupby(level="parameter").median()
     assert shift["reaction_delay_s"] > 1.02 and shift["reaction_delay_sd_s"] > 1.3, shift
+
+
+def test_trials_without_logged_events_give_the_same_fit():
+    # the events (and the colours and appearance times the movements need) then come from
+    # the frames and the trials' own columns
+    config = StudyConfig(protocol=Protocol(n_blocks=1, n_trials=40))
+    ds = simulate_study(n_hhi=1, n_deception=0, n_informed=0, random_state=3, config=config)
+    base = ["session_id", "block", "trial", "color", "appear_time", "disc_x", "disc_y"]
+    bare = dataclasses.replace(ds, trials=ds.trials[base].copy())
+    assert set(hand_movements(bare, ["hhi01-p1"], 0.02).table["goal_kind"]) == {
+        "disc",
+        "target",
+        "arrival",
+    }
+    pd.testing.assert_frame_equal(fit_movement(bare, n_boot=0), fit_movement(ds, n_boot=0))
