@@ -42,8 +42,11 @@ browser: ## install chromium and chromium-driver with apt-get when missing (the 
 			"'sudo apt-get install chromium chromium-driver', or the browser tests are skipped"; \
 	fi
 
+# Bytecode is written even where the environment sets PYTHONDONTWRITEBYTECODE: every test
+# worker, notebook kernel, Dask worker and CLI subprocess would otherwise compile the package
+# (and pytest rewrite every test module) from source again.
 test: $(STAMP) browser ## run every test (unit, reference values, notebooks, browser) on 2 cores
-	$(BIN)/python -m pytest -n $(JOBS) --dist worksteal -q -rs
+	PYTHONDONTWRITEBYTECODE= $(BIN)/python -m pytest -n $(JOBS) --dist worksteal -q -rs
 
 lint: $(STAMP) ## ruff format check and lint
 	$(BIN)/ruff format --check .

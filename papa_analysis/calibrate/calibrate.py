@@ -108,7 +108,7 @@ def calibrate(
     Examples
     --------
     >>> from papa_analysis.simulate import Protocol, simulate_study
-    >>> cfg = StudyConfig(protocol=Protocol(n_blocks=1, n_trials=30))
+    >>> cfg = StudyConfig(protocol=Protocol(n_blocks=1, n_trials=60))
     >>> study = simulate_study(n_hhi=1, n_deception=0, n_informed=0, random_state=1, config=cfg)
     >>> actors = calibrate(study, config=cfg, decisions=False)
     >>> sorted(actors.participants), actors.source

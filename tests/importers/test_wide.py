@@ -13,6 +13,7 @@ import pytest
 from papa_analysis.errors import InputError
 from papa_analysis.events import compare_events, derive_events
 from papa_analysis.importers import import_wide
+from papa_analysis.importers.plausibility import ImportCheckWarning
 from papa_analysis.io import load_dataset, save_dataset, validate_dataset, validate_tables
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -135,7 +136,9 @@ def test_wrong_axes_get_an_origin_and_axis_hint(lab):
     ):
         _run(lab)
     _edit(lab / "map.toml", "[dataset]\n", "[dataset]\ncheck_ranges = false\n")
-    assert len(_run(lab).frames) > 0
+    # imported as asked, but the hands resting a metre above the table top are said
+    with pytest.warns(ImportCheckWarning, match="the hands rest at heights from"):
+        assert len(_run(lab).frames) > 0
 
 
 def test_bad_numbers_and_empty_times(lab):
