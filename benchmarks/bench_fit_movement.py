@@ -31,6 +31,7 @@ import pandas as pd
 
 from papa_analysis.fit import fit_movement
 from papa_analysis.fit import movement as fm
+from papa_analysis.fit.movement import GAINS, NOISE
 from papa_analysis.fit.movement_paths import hand_movements
 from papa_analysis.fit.movement_speed import fit_speed
 from papa_analysis.model.params import MovementParams
@@ -39,14 +40,6 @@ from papa_analysis.simulate.protocol import Protocol
 
 FIRST_SEED = 2101
 DT = 1.0 / Protocol().update_rate_hz
-GAINS = ("v_max_mps", "k_v", "b_v", "k_g", "b_g")
-NOISE = (
-    "heading_diffusion",
-    "vmax_cv",
-    "heading_start_sd_rad",
-    "reaction_delay_sd_s",
-    "rest_aim_sd_m",
-)
 
 
 def _truth(actor: dict, name: str) -> float:

@@ -58,21 +58,17 @@ from papa_analysis.simulate.protocol import Protocol
 #: :class:`~papa_analysis.model.params.MovementParams` (but the arrival tolerance), the
 #: reaction delay and the fields of :class:`~papa_analysis.simulate.actors.NoiseParams`
 #: that movements show.
-PARAMETERS: tuple[str, ...] = (
-    "v_max_mps",
-    "k_v",
-    "b_v",
-    "k_g",
-    "b_g",
-    "c1",
-    "c2",
-    "reaction_delay_s",
+#: The fitted gains of equations (1)-(2) (c1, c2 are :data:`FIXED`).
+GAINS: tuple[str, ...] = ("v_max_mps", "k_v", "b_v", "k_g", "b_g")
+#: The within-person noise amplitudes.
+NOISE: tuple[str, ...] = (
     "heading_diffusion",
     "vmax_cv",
     "heading_start_sd_rad",
     "reaction_delay_sd_s",
     "rest_aim_sd_m",
 )
+PARAMETERS: tuple[str, ...] = (*GAINS, "c1", "c2", "reaction_delay_s", *NOISE)
 #: Columns of :func:`fit_movement`'s table.
 COLUMNS: tuple[str, ...] = (
     "participant_id",

@@ -19,21 +19,12 @@ import pytest
 
 from papa_analysis.errors import InputError, LeftOutWarning
 from papa_analysis.fit import fit_movement, movement
-from papa_analysis.fit.movement import COLUMNS, FIXED, PARAMETERS
+from papa_analysis.fit.movement import COLUMNS, FIXED, GAINS, NOISE, PARAMETERS
 from papa_analysis.fit.movement_paths import hand_movements
 from papa_analysis.model.params import MovementParams
 from papa_analysis.simulate import StudyConfig, simulate_study
 from papa_analysis.simulate.actors import NoiseParams
 from papa_analysis.simulate.protocol import Protocol
-
-GAINS = ("v_max_mps", "k_v", "b_v", "k_g", "b_g")
-NOISE = (
-    "heading_diffusion",
-    "vmax_cv",
-    "heading_start_sd_rad",
-    "reaction_delay_sd_s",
-    "rest_aim_sd_m",
-)
 
 
 @pytest.fixture(scope="module")
