@@ -130,7 +130,11 @@ def derive_trial_events(
     the disc stays still. A tracking drop-out neither starts nor ends a touch. Only one
     actor holds the disc at a time; if both start touching at the same sample, the hand
     whose displacement the disc follows wins. Placement is the first sample, after the
-    first pick-up, with the disc centre within ``place_radius_m`` of its target.
+    first pick-up, with the disc centre within ``place_radius_m`` of its target. A trial
+    whose colour is empty (a log that does not name the target, e.g. a motion-capture
+    export) still gets its holds; its target is the one the disc ends the trial on (within
+    ``place_radius_m`` of its last position: a disc carried over another target does not
+    stay there), or none (``outcome`` "timeout"), and ``note`` says so.
 
     Parameters
     ----------
@@ -138,7 +142,8 @@ def derive_trial_events(
         Frames table (``session_id, block, trial, time, point, x, y, z``, optional
         ``holder``); points ``disc``, ``hand_A``, ``hand_B`` are used.
     trials : pandas.DataFrame
-        Trials table; ``color`` (the target) and ``appear_time`` are used.
+        Trials table; ``color`` (the target; may be empty, see above) and ``appear_time``
+        are used.
     geometry : TaskGeometry
         Target positions and the default thresholds.
     thresholds : EventThresholds, optional
@@ -164,7 +169,8 @@ def derive_trial_events(
         ``n_pickups`` (holds before placement), ``n_releases`` (holds ended before placement
         or the trial's end), ``dropped`` (a release not followed by the other actor's
         pick-up: a drop, a re-grasp or a disc left lying), ``holder_source`` ("logged" or
-        "derived") and ``note`` (why a trial has no events, else empty).
+        "derived") and ``note`` (why a trial has no events, or how its placement was found
+        without a logged colour; else empty).
 
     Raises
     ------
@@ -227,11 +233,17 @@ def derive_trial_events(
             rows.append(_empty("no frames for this trial"))
             continue
         color = colors[r]
-        if pd.isna(color) or color not in geometry.targets:
+        if pd.isna(color):
+            # not logged (e.g. a motion-capture export): holds are still derived, and the
+            # target is the one the disc ends the trial on (see _events_from_holder)
+            target = None
+        elif color in geometry.targets:
+            target = geometry.target(color)
+        else:
             rows.append(_empty(f"unknown target colour {color!r}"))
             continue
         event = _trial_events(
-            tracks.trial(i), geometry.target(color), appear[r], th, use_logged, pickup_rule, max_dt
+            tracks.trial(i), target, appear[r], th, use_logged, pickup_rule, max_dt, geometry
         )
         event["holder_source"] = source
         rows.append(event)
@@ -313,12 +325,13 @@ def _typed(out: pd.DataFrame) -> pd.DataFrame:
 
 def _trial_events(
     tt: TrialTracks,
-    target: tuple[float, float],
+    target: tuple[float, float] | None,
     appear_time: float,
     th: EventThresholds,
     use_logged: bool,
     pickup_rule: PickupRule,
     max_dt: float,
+    geometry: TaskGeometry,
 ) -> dict[str, Any]:
     disc = tt.points.get("disc")
     if disc is None or not np.isfinite(disc.xyz[:, :2]).all(axis=1).any():
@@ -331,7 +344,56 @@ def _trial_events(
         codes = _logged_holder(tt, keep)
     else:
         codes = _derive_holder(t, xyz, tt, th, pickup_rule, max_dt)
-    return _events_from_holder(t, xyz, codes, target, th.place_radius_m)
+    notes = []
+    if target is None:
+        # no colour logged: the target is the one the disc ends the trial on, if any (a
+        # disc ending on no target did not reach its own, whichever that was)
+        name = _final_target(xyz, geometry, th.place_radius_m)
+        target = None if name is None else geometry.target(name)
+        where = "no target" if name is None else f"the {name} target"
+        notes.append(f"target colour not logged (trials.color is empty): the disc ends on {where}")
+    row = _events_from_holder(t, xyz, codes, target, th.place_radius_m)
+    moved = _travel(xyz)
+    if not use_logged and row["pickup_side"] is None and moved > th.contact_distance_m:
+        # no hold although the disc travelled: the usual cause is a hand point that sits
+        # off the grasp point (a wrist or hand-back marker), farther from the disc at contact
+        notes.append(
+            f"the disc moved {moved:.2f} m but no hand came within contact_distance_m "
+            f"({th.contact_distance_m:.3f} m) of it while it moved: if the hand point is "
+            "off the grasp point, raise hand_radius_m in the geometry ([geometry] in a mapping)"
+        )
+    elif notes and row["outcome"] == "placed":
+        notes.append("the placement is there")
+    if notes:
+        row["note"] = "; ".join(notes)
+    return row
+
+
+def _travel(disc: np.ndarray) -> float:
+    """Largest distance (table plane) of the disc from where it was first seen."""
+    ok = np.isfinite(disc[:, :2]).all(axis=1)
+    if not ok.any():
+        return 0.0
+    xy = disc[ok, :2]
+    return float(np.hypot(*(xy - xy[0]).T).max())
+
+
+def _final_target(disc: np.ndarray, geometry: TaskGeometry, radius: float) -> str | None:
+    """The target within ``radius`` of the disc's last valid position, if any.
+
+    Only the end position counts: a disc carried over another target on its way does not
+    stay there, and in the task the trial ends when the disc reaches its own target.
+    """
+    ok = np.flatnonzero(np.isfinite(disc[:, :2]).all(axis=1))
+    if ok.size == 0:
+        return None
+    x, y = disc[ok[-1], :2]
+    near = [
+        (float(np.hypot(x - tx, y - ty)), name)
+        for name, (tx, ty) in geometry.targets.items()
+        if np.hypot(x - tx, y - ty) <= radius
+    ]
+    return min(near)[1] if near else None
 
 
 def _logged_holder(tt: TrialTracks, keep: np.ndarray) -> np.ndarray:
@@ -481,10 +543,11 @@ def _events_from_holder(
     t: np.ndarray,
     disc: np.ndarray,
     codes: np.ndarray,
-    target: tuple[float, float],
+    target: tuple[float, float] | None,
     place_radius_m: float,
 ) -> dict[str, Any]:
-    """Trial events from a holder code series (0 nobody, 1 A, 2 B) over disc samples."""
+    """Trial events from a holder code series (0 nobody, 1 A, 2 B) over disc samples
+    (``target`` None: the disc was never placed)."""
     n = t.size
     change = np.flatnonzero(np.r_[True, codes[1:] != codes[:-1]])
     bounds = np.r_[change, n]
@@ -493,7 +556,10 @@ def _events_from_holder(
     if not holds:
         row.update(outcome="timeout", passed=False)
         return row
-    near = np.hypot(disc[:, 0] - target[0], disc[:, 1] - target[1]) <= place_radius_m
+    if target is None:
+        near = np.zeros(n, dtype=bool)
+    else:
+        near = np.hypot(disc[:, 0] - target[0], disc[:, 1] - target[1]) <= place_radius_m
     placed_at = np.flatnonzero(near[holds[0][1] :])
     place = holds[0][1] + int(placed_at[0]) if placed_at.size else None
     limit = n if place is None else place

@@ -14,6 +14,7 @@ from papa_analysis.events import (
     derive_trial_events,
     with_derived_events,
 )
+from papa_analysis.events.pickups import event_columns
 from papa_analysis.geometry import TaskGeometry
 from papa_analysis.io import load_dataset
 from papa_analysis.simulate import simulate_study
@@ -267,3 +268,36 @@ def test_hands_sampled_at_other_times_than_the_disc(block):
         moved.loc[hands, "time"] += shift
         result = compare_events(trials, _events(moved, trials, holder="derived"), 1 / RATE)
         assert result.agreement_rate == 1.0, result.per_trial["disagreements"].tolist()
+
+
+def test_without_a_logged_colour_the_disc_is_placed_where_it_ends(block):
+    frames, trials = block
+    known = _events(frames, trials, holder="derived")
+    blank = _events(frames, trials.assign(color=None), holder="derived")
+    events = [c for c in event_columns() if c != "note"]
+    pd.testing.assert_frame_equal(blank[events], known[events])
+    placed = known["outcome"] == "placed"
+    assert placed.sum() >= 5 and (~placed).sum() >= 2  # both kinds are covered
+    for note, color in zip(blank.loc[placed, "note"], trials.loc[placed, "color"], strict=True):
+        assert note == (
+            "target colour not logged (trials.color is empty): the disc ends on the "
+            f"{color} target; the placement is there"
+        )
+    assert set(blank.loc[~placed, "note"]) == {
+        "target colour not logged (trials.color is empty): the disc ends on no target"
+    }
+
+
+def test_without_a_logged_colour_a_disc_still_carried_is_not_placed(block):
+    frames, trials = block
+    first = trials.iloc[[0]]
+    ev = _events(frames, first, holder="derived")
+    assert ev["outcome"].tolist() == ["placed"]
+    # the trial's frames cut while the disc is carried: it has not reached any target
+    cut = (ev["pickup_time"].iloc[0] + ev["place_time"].iloc[0]) / 2
+    part = frames[(frames["trial"] == first["trial"].iloc[0]) & (frames["time"] <= cut)]
+    blank = _events(part, first.assign(color=None), holder="derived")
+    assert blank["outcome"].tolist() == ["timeout"]
+    assert blank["pickup_side"].tolist() == ev["pickup_side"].tolist()
+    assert blank["pickup_time"].tolist() == ev["pickup_time"].tolist()
+    assert blank["place_time"].isna().all()
