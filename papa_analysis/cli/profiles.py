@@ -27,7 +27,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         choices=SEGMENTS,
         default="auto",
         help="subtasks (needs a tracked disc), movements (speed alone), or auto: subtasks "
-        "when the frames have a disc point (default)",
+        "when the frames have a disc point and any is found, else movements (default)",
     )
     parser.add_argument(
         "--samples", metavar="CSV", help="also write every profile sample (long, tidy)"
@@ -55,7 +55,16 @@ def run(args: argparse.Namespace) -> int:
         kind = "subtasks" if has_disc else "movements"
     if kind == "subtasks":
         segments = subtask_segments(dataset).segments
-    else:
+        if segments.empty and args.segments == "auto":
+            # a tracked disc nobody was seen to pick up (the events' note says why): the
+            # movements are still there, so profile those and say so rather than fail
+            print(
+                f"{args.path}: the disc is tracked but no subtask segment was found "
+                "(trials without a pick-up: the note column of papa events --out says "
+                "why); profiling movements segmented from speed instead"
+            )
+            kind = "movements"
+    if kind == "movements":
         moves = speed_movements(dataset, args)
         cut = moves["truncated"] != ""
         if cut.any():

@@ -143,3 +143,33 @@ def test_a_hand_marker_off_the_grasp_point_is_told_to_the_mapping(tmp_path):
     ev = derive_events(ds)
     assert ev["pickup_side"].tolist() == ["A", "B"]
     assert ev["passed"].tolist() == [True, False]
+
+
+def test_a_disc_nobody_picks_up_falls_back_to_movements_and_says_so(tmp_path, capsys):
+    """With no pick-up found (markers off the grasp point, geometry not told), profiles and
+    the report's movement stage profile speed-segmented movements and say why."""
+    ds = _import("optical")
+    f = ds.frames.copy()
+    point = f["point"].astype(str)
+    f.loc[point == "hand_A", "y"] -= 0.04
+    f.loc[point == "hand_B", "y"] += 0.04
+    ds = ds.with_tables(frames=f)
+    assert derive_events(ds)["pickup_side"].isna().all()
+    path = save_dataset(ds, tmp_path / "off")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        assert main(["profiles", str(path), "--out", str(tmp_path / "p.csv")]) == 0
+        # asked for explicitly, subtasks that are not there are still an error
+        assert main(["profiles", str(path), "--segments", "subtasks", "--out", "x.csv"]) == 1
+    said = capsys.readouterr()
+    assert "the disc is tracked but no subtask segment was found" in said.out
+    assert "profiling movements segmented from speed instead" in said.out
+    assert "movements profiled" in said.out
+    assert "no subtasks to profile were found" in said.err
+    profiles = pd.read_csv(tmp_path / "p.csv")
+    assert len(profiles) >= 4 and set(profiles["subtask"]) == {"movement"}
+    stages = [s for s in STAGES if s.key in {"task", "movement"}]
+    build_report(_load(path), tmp_path / "report", stages, progress=False)
+    text = (tmp_path / "report" / "report.md").read_text()
+    assert "the disc is tracked but no subtask segment was found in this session" in text
+    assert "hand movements segmented from speed alone" in text

@@ -40,18 +40,27 @@ from papa_analysis.report.sections._common import (
 def _session_movement(one: Dataset, ctx: Context) -> dict[str, Any]:
     """One HHI session's subtask segments and their speed profiles, and its heat map.
 
-    Without a tracked disc there are no subtasks: the session's speed-segmented reaches
-    instead, with the reason.
+    Without a tracked disc, or when no subtask is found (no pick-up), the session's
+    speed-segmented reaches instead, with the reason.
     """
     frames = one.frames
     hist = trajectory_histogram(frames, bins="figure5", geometry=one.geometry)
     try:
         segs = subtask_segments(one).segments
+        why = None
+        if segs.empty:
+            # e.g. a tracked disc nobody was seen to pick up: the hands still moved
+            why = (
+                "the disc is tracked but no subtask segment was found in this session "
+                "(trials without a pick-up: the note column of papa events --out says why)"
+            )
     except NotIdentifiableError as exc:
+        why = str(exc)
+    if why is not None:
         moves = movement_segments(frames, blocks=one.blocks)
         moves = moves[moves["truncated"] == ""].assign(subtask="movement")
         profiles = segment_profiles(frames, moves) if len(moves) else None
-        return {"histogram": hist, "why": str(exc), "segments": moves, "profiles": profiles}
+        return {"histogram": hist, "why": why, "segments": moves, "profiles": profiles}
     return {
         "histogram": hist,
         "why": None,
