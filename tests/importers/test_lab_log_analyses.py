@@ -11,6 +11,7 @@ from __future__ import annotations
 import shutil
 import warnings
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -69,6 +70,12 @@ def test_pickups_pass_and_placement_are_found_where_the_disc_is_carried(name, sa
         assert gap**0.5 <= ds.geometry.contact_distance_m + 0.005
         assert row.pickup_time < row.place_time
     if name == "unity2p":
+        # hand_B is on machine B's clock: none of its samples shares the disc's time stamp,
+        # yet B's receive (trial 1) and pick-up (trial 2) are found, by interpolation
+        b = f.loc[f["point"] == "hand_B", "time"].to_numpy()
+        assert not np.isin(b, f.loc[f["point"] == "disc", "time"].to_numpy()).any()
+        logged_b = pd.read_csv(DATA / "unity2p" / "table_S01_B.csv")
+        assert len(b) == len(logged_b)  # every sample of machine B kept, none dropped
         # the logger's own Place event and the derived placement agree within a frame
         logged = ds.trials["place_time"].to_numpy()
         assert abs(ev["place_time"].to_numpy() - logged).max() <= 1.5 / 72
