@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
+
+from papa_analysis.errors import InputError
 
 
 def add_command(
@@ -86,3 +89,10 @@ def add_speed_options(parser: argparse.ArgumentParser, *, dims: str = "x,y") -> 
         metavar="S",
         help="moving average of the velocity before its norm (default 0.05 s; 0: none)",
     )
+
+
+def require_out_folders(*paths: Path | None) -> None:
+    """Stop before any work when an output's folder is missing (``None``: not asked for)."""
+    for path in paths:
+        if path is not None and not path.parent.is_dir():
+            raise InputError(f"--out: the folder {path.parent} does not exist")

@@ -15,7 +15,7 @@ import time
 import warnings
 from pathlib import Path
 
-from papa_analysis.cli._common import add_command, add_engine_options
+from papa_analysis.cli._common import add_command, add_engine_options, require_out_folders
 from papa_analysis.errors import InputError
 
 
@@ -64,8 +64,7 @@ def run(args: argparse.Namespace) -> int:
     from papa_analysis.parallel import open_executor
     from papa_analysis.simulate import write_actors
 
-    if not args.out.parent.is_dir():
-        raise InputError(f"--out: the folder {args.out.parent} does not exist")
+    require_out_folders(args.out)
     if args.out.exists() and not args.overwrite:
         raise InputError(f"{args.out}: already exists (pass --overwrite to replace it)")
     if args.calibration_studies < 2:

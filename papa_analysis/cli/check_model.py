@@ -12,8 +12,7 @@ import argparse
 import time
 from pathlib import Path
 
-from papa_analysis.cli._common import add_command, add_engine_options
-from papa_analysis.errors import InputError
+from papa_analysis.cli._common import add_command, add_engine_options, require_out_folders
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -61,8 +60,7 @@ def run(args: argparse.Namespace) -> int:
     from papa_analysis.parallel import open_executor
     from papa_analysis.simulate import read_actors
 
-    if not args.out.parent.is_dir():
-        raise InputError(f"--out: the folder {args.out.parent} does not exist")
+    require_out_folders(args.out)
     actors = read_actors(args.actors)
     dataset = load_dataset(args.data)
     start = time.perf_counter()

@@ -10,7 +10,7 @@ import sys
 import warnings
 from pathlib import Path
 
-from papa_analysis.cli._common import add_command, add_engine_options
+from papa_analysis.cli._common import add_command, add_engine_options, require_out_folders
 from papa_analysis.errors import InputError
 
 
@@ -139,9 +139,7 @@ def run(args: argparse.Namespace) -> int:
             raise InputError(
                 f"--calibration-studies: expected an integer >= 2, got {args.calibration_studies}"
             )
-    for path in (args.out, args.predictions):
-        if path is not None and not path.parent.exists():
-            raise InputError(f"--out: the folder {path.parent} does not exist")
+    require_out_folders(args.out, args.predictions)
     dataset = load_dataset(args.data)
     options = dict(
         by=args.by,

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from papa_analysis.cli._common import add_command, add_engine_options
+from papa_analysis.cli._common import add_command, add_engine_options, require_out_folders
 from papa_analysis.errors import InputError
 
 TEST_NAMES = ("emd-pairs", "pass-informed", "division-equivalence", "pickup-tree")
@@ -75,8 +75,7 @@ def run(args: argparse.Namespace) -> int:
 
     sizes = parse_sizes(args.pairs)
     out = args.out if args.out is not None else Path(f"power-{args.test}")
-    if not out.parent.exists():
-        raise InputError(f"--out: the folder {out.parent} does not exist")
+    require_out_folders(out)
     config = None if args.actors is None else read_actors(args.actors).study_config()
     with open_executor(args.scheduler) as executor:
         result = study_power(
