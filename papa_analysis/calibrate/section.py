@@ -71,7 +71,7 @@ def model_check_stage(
         "Model check: the study against its digital twins",
         "issue 19 (not in the paper)",
         partial(_build, actors=actors, replicates=replicates, seed=random_state, config=config),
-        weight=4 * replicates,
+        alone=True,
     )
 
 

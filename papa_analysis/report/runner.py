@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import contextlib
 import hashlib
+import itertools
 import json
 import multiprocessing
 import platform
@@ -104,6 +105,9 @@ class Stage:
     and the parts' blocks, comparisons and warnings are joined in order. ``weight`` is the
     relative cost of one task, for scheduling only: side by side, heavier tasks start
     first, so that a long one does not start last (the report does not depend on it).
+    A stage ``alone`` is built after all others, in this process with the report's own
+    ``jobs`` and executor: one whose work is itself parallel (the model check's twin
+    studies), which as one task among the others would run on a single core.
     """
 
     key: str
@@ -113,6 +117,7 @@ class Stage:
     sessions: tuple[SessionWork, ...] = ()
     parts: tuple[Any, ...] = ()
     weight: float = 1.0
+    alone: bool = False
 
 
 _SESSION_KEY = "__sessions__"
@@ -239,15 +244,21 @@ def _stage_results(
     timings: list[dict[str, Any]] = [
         {"stage": "per-session work", "seconds": time.perf_counter() - start}
     ]
-    tasks = [(i, part) for i, stage in enumerate(stages) for part in (stage.parts or (_WHOLE,))]
+    tasks = [
+        (i, part)
+        for i, stage in enumerate(stages)
+        if not stage.alone
+        for part in (stage.parts or (_WHOLE,))
+    ]
     if workers > 1:  # heaviest first (stable): the last task to start is a short one
         tasks.sort(key=lambda task: -stages[task[0]].weight)
-    bar = tqdm(total=len(tasks), desc="report", disable=not progress, leave=False)
+    alone = [(i, part) for i, stage in enumerate(stages) if stage.alone
+             for part in (stage.parts or (_WHOLE,))]  # fmt: skip
+    bar = tqdm(total=len(tasks) + len(alone), desc="report", disable=not progress, leave=False)
     done: dict[tuple[int, int], tuple[Section, list[dict[str, str]], float]] = {}
-    for (i, part), result in zip(
-        tasks, _fork_map(_stage_task, len(tasks), (dataset, stages, inner, tasks), workers),
-        strict=True,
-    ):  # fmt: skip
+    forked = _fork_map(_stage_task, len(tasks), (dataset, stages, inner, tasks), workers)
+    here = (_run_stage(stages[i], dataset, ctx, part) for i, part in alone)
+    for (i, part), result in zip([*tasks, *alone], itertools.chain(forked, here), strict=True):
         bar.set_postfix_str(stages[i].key)
         bar.update()
         done[i, (stages[i].parts or (_WHOLE,)).index(part)] = result

@@ -195,3 +195,26 @@ def test_an_error_of_the_session_work_is_the_stages_reason(tmp_path):
     result = build_report(load_dataset(EXAMPLE), tmp_path / "r", stages, context=ctx)
     blocks = result.sections[1].blocks
     assert blocks == [Missing("S", "S02 has no disc")]  # both parts failed: said once
+
+
+def _pid_and_jobs(dataset, ctx, section):
+    import os
+
+    section.add(Text(f"{os.getpid()} {ctx.jobs}"))
+
+
+def test_a_stage_alone_runs_last_here_with_every_job(tmp_path):
+    import os
+
+    stages = [
+        Stage("alone", "Alone", "", _pid_and_jobs, alone=True),
+        Stage("side", "Side", "", _pid_and_jobs),
+    ]
+    result = build_report(
+        load_dataset(EXAMPLE, frames=False), tmp_path / "r", stages, dataset_path=EXAMPLE,
+        context=Context(jobs=2),
+    )  # fmt: skip
+    alone, side = (s.blocks[0].text.split() for s in result.sections[1:3])
+    assert alone == [str(os.getpid()), "2"]  # in the report's process, with its jobs
+    assert side[1] == "1"  # as every stage worker: one job
+    assert [s.key for s in result.sections[1:3]] == ["alone", "side"]  # the report's order
