@@ -470,26 +470,58 @@ def _positions(values: pd.Series, index: pd.Index) -> np.ndarray:
     return index.get_indexer(values.astype(str))
 
 
+def hand_keys(table: pd.DataFrame, frames: pd.DataFrame) -> tuple[np.ndarray, ...]:
+    """Integer keys joining decision rows to the frames of their hands.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        Rows with ``session_id`` and ``block``.
+    frames : pandas.DataFrame
+        Frames with ``session_id``, ``block`` and ``point``.
+
+    Returns
+    -------
+    row_block, frame_block, frame_side : numpy.ndarray
+        One integer per (session, block), for each row and each frame (-1: a session
+        ``table`` does not have), and each frame's hand (0 ``hand_A``, 1 ``hand_B``, -1
+        another point). Joining on strings costs more, over every frame, than the rest.
+
+    Examples
+    --------
+    >>> t = pd.DataFrame({"session_id": ["S1", "S1"], "block": [1, 2]})
+    >>> f = pd.DataFrame({"session_id": ["S1", "S9"], "block": [2, 1],
+    ...                   "point": ["hand_B", "disc"]})
+    >>> [k.tolist() for k in hand_keys(t, f)]
+    [[1, 2], [2, -1], [1, -1]]
+    """
+    sessions = pd.Index(pd.unique(table["session_id"].astype(str)))
+    n_blocks = int(max(table["block"].max(), frames["block"].max() if len(frames) else 0)) + 1
+    row_block = sessions.get_indexer(table["session_id"].astype(str)) * n_blocks + table[
+        "block"
+    ].to_numpy(dtype=np.int64)
+    session = _positions(frames["session_id"], sessions)
+    frame_block = np.where(
+        session >= 0, session * n_blocks + frames["block"].to_numpy(dtype=np.int64), -1
+    )
+    side = _positions(frames["point"], pd.Index([f"hand_{side}" for side in SIDES]))
+    return row_block, frame_block, side
+
+
 def _hands_at_appearance(
     frames: pd.DataFrame, table: pd.DataFrame, max_lag_s: float
 ) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """Each side's hand ``(x, y)`` at each row's ``appear_time``: interpolated between the
     samples on either side within ``max_lag_s``, else the one sample there is."""
     require_columns(frames, "frames", ["session_id", "block", "point", "time", "x", "y"])
-    # One integer key per (session, block): merge_asof on strings is several times slower.
-    sessions = pd.Index(pd.unique(table["session_id"].astype(str)))
-    n_blocks = int(max(table["block"].max(), frames["block"].max() if len(frames) else 0)) + 1
+    row_block, key, point = hand_keys(table, frames)
     left = pd.DataFrame(
         {
-            "key": sessions.get_indexer(table["session_id"].astype(str)) * n_blocks
-            + table["block"].to_numpy(dtype=np.int64),
+            "key": row_block,
             "time": table["appear_time"].to_numpy(dtype=float),
             "row": np.arange(len(table)),
         }
     ).sort_values("time", kind="stable")
-    point = _positions(frames["point"], pd.Index([f"hand_{side}" for side in SIDES]))
-    session = _positions(frames["session_id"], sessions)
-    key = np.where(session >= 0, session * n_blocks + frames["block"].to_numpy(dtype=np.int64), -1)
     x_all = frames["x"].to_numpy(dtype=float)
     y_all = frames["y"].to_numpy(dtype=float)
     time = frames["time"].to_numpy(dtype=float)

@@ -45,7 +45,7 @@ import pandas as pd
 from scipy import optimize
 from scipy.stats import t as student_t
 
-from papa_analysis.decisions.datasets import decision_table
+from papa_analysis.decisions.datasets import decision_table, hand_keys
 from papa_analysis.errors import InputError, NotIdentifiableError
 from papa_analysis.fit.fit import ESTIMATE_COLUMNS, SUMMARY_COLUMNS, FitResult
 from papa_analysis.fit.likelihood import Design, decision_design
@@ -95,42 +95,46 @@ def _regression(y: np.ndarray, covariate: np.ndarray, history: np.ndarray, what:
     return _logistic_regression(x, y[rows], RIDGE * math.sqrt(rows.sum()))
 
 
-def _hand_distances(dataset: Any, table: pd.DataFrame, delay_s: float) -> dict[str, np.ndarray]:
-    """Each side's hand-to-disc distance ``delay_s`` after each row's disc appeared."""
-    trials = dataset.trials.astype({"session_id": str})
+def _hand_distances(
+    dataset: Any, table: pd.DataFrame, delays_s: Sequence[float]
+) -> list[dict[str, np.ndarray]]:
+    """Each side's hand-to-disc distance at each of ``delays_s`` after each row's disc
+    appeared (one dict per delay; NaN outside the block's recorded times)."""
+    trials = dataset.trials
     require_columns(trials, "trials", ["session_id", "block", "trial", "appear_time"])
+    key = ["session_id", "block", "trial"]
     appear = (
-        table.astype({"session_id": str})
-        .merge(
-            trials[["session_id", "block", "trial", "appear_time"]],
-            on=["session_id", "block", "trial"],
-            how="left",
-        )["appear_time"]
-        .to_numpy(float)
-    )
+        table[key]
+        .astype({"session_id": str})
+        .merge(trials[[*key, "appear_time"]].astype({"session_id": str}), on=key, how="left")
+        ["appear_time"].to_numpy(float)
+    )  # fmt: skip
     frames = dataset.frames
     require_columns(frames, "frames", ["session_id", "block", "point", "time", "x", "y"])
-    frames = frames[np.isfinite(frames["x"]) & np.isfinite(frames["y"])]
-    keys = table["session_id"].astype(str) + "/" + table["block"].astype(str)
-    frame_keys = frames["session_id"].astype(str) + "/" + frames["block"].astype(str)
-    out = {}
-    for side in SIDES:
-        distance = np.full(len(table), np.nan)
-        hand = frames[frames["point"].astype(str) == f"hand_{side}"]
-        by_block = hand.groupby(frame_keys[hand.index], sort=False)
-        for key, rows in pd.Series(np.arange(len(table))).groupby(keys.to_numpy()):
-            if key not in by_block.groups:
+    row_block, frame_block, point = hand_keys(table, frames)
+    x, y, t = (frames[c].to_numpy(float) for c in ("x", "y", "time"))
+    disc_x, disc_y = table["disc_x"].to_numpy(float), table["disc_y"].to_numpy(float)
+    out: list[dict[str, np.ndarray]] = [{} for _ in delays_s]
+    for code, side in enumerate(SIDES):
+        keep = np.flatnonzero(
+            (point == code) & (frame_block >= 0) & np.isfinite(x) & np.isfinite(y)
+        )
+        keep = keep[np.lexsort((t[keep], frame_block[keep]))]  # by block, then time (stable)
+        blocks = frame_block[keep]
+        distances = [np.full(len(table), np.nan) for _ in delays_s]
+        for block in np.unique(row_block):
+            lo, hi = np.searchsorted(blocks, [block, block + 1])
+            if lo == hi:
                 continue
-            track = by_block.get_group(key).sort_values("time", kind="stable")
-            t = appear[rows.to_numpy()] + delay_s
-            at = track["time"].to_numpy(float)
-            hx = np.interp(t, at, track["x"].to_numpy(float), left=np.nan, right=np.nan)
-            hy = np.interp(t, at, track["y"].to_numpy(float), left=np.nan, right=np.nan)
-            disc = table.iloc[rows.to_numpy()]
-            distance[rows.to_numpy()] = np.hypot(
-                hx - disc["disc_x"].to_numpy(float), hy - disc["disc_y"].to_numpy(float)
-            )
-        out[side] = distance
+            rows = np.flatnonzero(row_block == block)
+            track = keep[lo:hi]
+            for distance, delay in zip(distances, delays_s, strict=True):
+                at = appear[rows] + delay
+                hx = np.interp(at, t[track], x[track], left=np.nan, right=np.nan)
+                hy = np.interp(at, t[track], y[track], left=np.nan, right=np.nan)
+                distance[rows] = np.hypot(hx - disc_x[rows], hy - disc_y[rows])
+        for by_side, distance in zip(out, distances, strict=True):
+            by_side[side] = distance
     return out
 
 
@@ -152,8 +156,9 @@ def _pickup_statistics(
     history = _previous_choice(design)
     delta = {s: params.pickup_delta(order[f"height_{s}"].to_numpy(float)) for s in SIDES}
     out = {}
-    for delay in PICKUP_DELAYS_S:
-        d = _hand_distances(dataset, order, delay)
+    for delay, d in zip(
+        PICKUP_DELAYS_S, _hand_distances(dataset, order, PICKUP_DELAYS_S), strict=True
+    ):
         drive = delta["A"] * d["A"] / order["arm_length_A"].to_numpy(float) - delta["B"] * d[
             "B"
         ] / order["arm_length_B"].to_numpy(float)

@@ -6,6 +6,9 @@ directory (as Jupyter runs them) and matplotlib's non-interactive Agg backend. W
 errors in the kernel, so a warning fails the cell that caused it, with its traceback. A
 notebook also fails when a cell writes to stderr (e.g. a progress bar) or when it draws
 fewer figures than expected.
+
+The Jupyter libraries are imported where used, not at collection: importing nbformat
+(through jsonschema's format checkers) takes seconds, in every test worker.
 """
 
 from __future__ import annotations
@@ -14,14 +17,9 @@ import json
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
-import jupytext
-import nbformat
 import pytest
-from jupyter_client.kernelspec import KernelSpecManager
-from jupyter_client.manager import KernelManager
-from nbclient import NotebookClient
-from nbclient.exceptions import CellExecutionError
 
 NOTEBOOKS = Path(__file__).resolve().parents[2] / "notebooks"
 
@@ -58,11 +56,13 @@ print(matplotlib.get_backend(), len(plt.get_fignums()))
 """
 
 
-def _kernel_specs(tmp_path: Path) -> KernelSpecManager:
+def _kernel_specs(tmp_path: Path) -> Any:
     """A private kernel spec running ipykernel in this interpreter.
 
     Private, so that no user- or system-wide "python3" kernel of another environment is used.
     """
+    from jupyter_client.kernelspec import KernelSpecManager
+
     folder = tmp_path / "kernels" / KERNEL
     folder.mkdir(parents=True)
     spec = {
@@ -74,7 +74,7 @@ def _kernel_specs(tmp_path: Path) -> KernelSpecManager:
     return KernelSpecManager(kernel_dirs=[str(folder.parent)])
 
 
-def _stderr(cell: nbformat.NotebookNode) -> str:
+def _stderr(cell: Any) -> str:
     return "".join(
         o.get("text", "")
         for o in cell.get("outputs", [])
@@ -82,12 +82,17 @@ def _stderr(cell: nbformat.NotebookNode) -> str:
     )
 
 
-def run_notebook(source: Path, tmp_path: Path) -> tuple[list[nbformat.NotebookNode], int]:
+def run_notebook(source: Path, tmp_path: Path) -> tuple[list[Any], int]:
     """Convert ``source``, execute it; return its executed cells and the figures it left.
 
     Raises ``CellExecutionError`` when a cell raises (warnings included) and fails the test
     when the kernel is not this interpreter or a cell wrote to stderr.
     """
+    import jupytext
+    import nbformat
+    from jupyter_client.manager import KernelManager
+    from nbclient import NotebookClient
+
     nb = jupytext.read(source)
     nb.cells.insert(0, nbformat.v4.new_code_cell(SETUP))
     nb.cells.append(nbformat.v4.new_code_cell(FIGURE_CHECK.format(out=str(tmp_path))))
@@ -126,6 +131,8 @@ def test_notebook_runs_cleanly(name, tmp_path, monkeypatch):
     # What a notebook writes to its temporary folders stays under pytest's tmp_path.
     (tmp_path / "tmp").mkdir()
     monkeypatch.setenv("TMPDIR", str(tmp_path / "tmp"))
+    import jupytext
+
     cells, n_figures = run_notebook(NOTEBOOKS / f"{name}.py", tmp_path)
     assert len(cells) == len(jupytext.read(NOTEBOOKS / f"{name}.py").cells)
     assert n_figures >= MIN_FIGURES[name], f"{name}: {n_figures} figures"
@@ -149,12 +156,15 @@ plt.plot([0, 1])
 @pytest.mark.parametrize(
     ("line", "error"),
     [
-        ("warnings.warn('deprecated thing', FutureWarning)", CellExecutionError),
-        ("print('progress 10%', file=sys.stderr)", AssertionError),
-        ("1 / 0", CellExecutionError),
+        ("warnings.warn('deprecated thing', FutureWarning)", "CellExecutionError"),
+        ("print('progress 10%', file=sys.stderr)", "AssertionError"),
+        ("1 / 0", "CellExecutionError"),
     ],
 )
 def test_a_notebook_that_warns_or_fails_is_caught(line, error, tmp_path, monkeypatch):
+    from nbclient.exceptions import CellExecutionError
+
+    error = {"CellExecutionError": CellExecutionError, "AssertionError": AssertionError}[error]
     monkeypatch.setenv("MPLBACKEND", "Agg")
     source = tmp_path / "bad.py"
     source.write_text(CHECKS.format(line=line))

@@ -1,9 +1,10 @@
 """The compiled simulator follows every edit of the model (issue 17: no stale numba cache).
 
 numba caches a compiled function against its own file only, but the kernel's machine code
-holds the model's equations too. In a temporary copy of the package, with its own numba
-cache, the same block is simulated before and after an edit of equation (6) in
-``papa_analysis/model/equations.py``: the second run must use the new equation.
+holds the model's equations too. A temporary copy of the package, its compiled cache
+included, simulates the same block before and after an edit of equation (6) in
+``papa_analysis/model/equations.py``: the first run must load the cached machine code, the
+second must compile the new equation.
 """
 
 from __future__ import annotations
@@ -47,30 +48,34 @@ print(json.dumps({
 """
 
 
-def simulate(copy: Path) -> dict:
-    env = dict(os.environ, PYTHONPATH=str(copy), NUMBA_CACHE_DIR=str(copy / "numba-cache"))
+def simulate(root: Path) -> dict:
+    """The block simulated by the package in ``root``, in a fresh process.
+
+    Its numba cache is the one beside its sources (``__pycache__``), whatever the caller's
+    ``NUMBA_CACHE_DIR``, so that a copy of the tree carries its cache along.
+    """
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
     out = subprocess.run(
-        [sys.executable, "-c", SCRIPT], cwd=copy, env=env, capture_output=True, text=True
-    )
+        [sys.executable, "-c", SCRIPT], cwd=root, env=dict(env, PYTHONPATH=str(root)),
+        capture_output=True, text=True,
+    )  # fmt: skip
     assert out.returncode == 0, out.stderr
     result = json.loads(out.stdout.strip().splitlines()[-1])
-    assert Path(result["package"]).is_relative_to(copy)  # the copy, not the installed package
+    assert Path(result["package"]).is_relative_to(root)  # this tree's package
     return result
 
 
 @pytest.mark.slow
 def test_editing_a_model_equation_recompiles_the_simulator(tmp_path):
+    simulate(ROOT)  # the project's own cache holds the compiled simulator (compiled if not)
     copy = tmp_path / "src"
-    ignore = shutil.ignore_patterns("__pycache__")
-    shutil.copytree(ROOT / "papa_analysis", copy / "papa_analysis", ignore=ignore)
+    # copied with their times: numba's cache index is stamped with its source's mtime
+    shutil.copytree(ROOT / "papa_analysis", copy / "papa_analysis")
     shutil.copytree(ROOT / "data_schema", copy / "data_schema")
 
     before = simulate(copy)
-    assert before["cache_hits"] == 0
+    assert before["cache_hits"] > 0  # unchanged sources: the copied cache is used
     assert before["pickup_side"] == [0, 1, 0, 1]  # the nearer actor picks up
-    again = simulate(copy)
-    assert again["cache_hits"] > 0  # an unchanged source reuses the cache
-    assert again["pickup_side"] == before["pickup_side"]
 
     # Reverse the sign of equation (6)'s drive: the nearer actor no longer picks up.
     equations = copy / "papa_analysis" / "model" / "equations.py"
