@@ -24,6 +24,7 @@ from papa_analysis.inputs import (
     RandomState,
     check_fraction,
     check_integer,
+    require_columns,
     require_dataset,
     require_instance,
 )
@@ -97,6 +98,7 @@ def check_model(
     report_seed: int = 0,
     config: StudyConfig | None = None,
     level: float = 0.95,
+    observed: pd.DataFrame | None = None,
     jobs: int | None = 1,
     executor: Any = None,
     progress: bool = False,
@@ -121,6 +123,10 @@ def check_model(
         Protocol (timing, decision mode) and geometry of the twin studies.
     level : float
         Coverage of the intervals (default 0.95).
+    observed : pandas.DataFrame, optional
+        The study's own statistics, :func:`~papa_analysis.report.statistics.report_statistics`
+        of ``dataset`` with ``report_seed``, when already computed (checking two sets of
+        actors against one study); computed here if None.
     jobs, executor, progress : optional
         As :func:`papa_analysis.parallel.parallel_map`, over replicates; the result does
         not depend on them.
@@ -148,6 +154,8 @@ def check_model(
     check_integer(replicates, "check_model: replicates", minimum=2)
     level = check_fraction(level, "check_model: level")
     report_seed = check_integer(report_seed, "check_model: report_seed", minimum=0)
+    if observed is not None:  # refused before simulating, as a missing twin is
+        require_columns(observed, "check_model: observed", [*_KEYS, "value", "unit", "note"])
     design = study_design(dataset)
     design.casts(actors)  # every participant has a twin: refuse before simulating
     work = [
@@ -161,7 +169,8 @@ def check_model(
         ),
         ignore_index=True,
     )  # fmt: skip
-    observed = report_statistics(dataset, random_state=report_seed)
+    if observed is None:
+        observed = report_statistics(dataset, random_state=report_seed)
     return ModelCheck(compare(observed, simulated, level), simulated, level)
 
 

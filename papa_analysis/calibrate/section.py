@@ -19,6 +19,7 @@ from papa_analysis.inputs import check_integer, require_instance
 from papa_analysis.io import load_dataset
 from papa_analysis.report.document import Figure, Section, Table, Text
 from papa_analysis.report.runner import Context, Stage
+from papa_analysis.report.statistics import report_statistics
 from papa_analysis.simulate import Actors, StudyConfig
 
 #: The rows of the before/after table: EMD variability of each group.
@@ -94,8 +95,10 @@ def _build(
         random_state=seed,
         report_seed=ctx.random_state,
         config=config,
+        observed=report_statistics(full, random_state=ctx.random_state),
         jobs=ctx.jobs,
         executor=ctx.executor,
+        progress=ctx.progress,
     )
     after = run(actors)
     before = run(population_twins(full, config=StudyConfig() if config is None else config))

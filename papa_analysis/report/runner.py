@@ -57,6 +57,9 @@ class Context:
     jobs: int | None = 1
     #: A ``dask.distributed.Client`` for the parallel steps instead of the local pool.
     executor: Any = None
+    #: Whether a stage shows a progress bar of its own work: only a stage built ``alone``
+    #: is told the report's ``progress`` (bars of side-by-side workers would garble).
+    progress: bool = False
     options: dict[str, Any] = field(default_factory=dict)
     shared: dict[str, Any] = field(default_factory=dict)
 
@@ -257,7 +260,8 @@ def _stage_results(
     bar = tqdm(total=len(tasks) + len(alone), desc="report", disable=not progress, leave=False)
     done: dict[tuple[int, int], tuple[Section, list[dict[str, str]], float]] = {}
     forked = _fork_map(_stage_task, len(tasks), (dataset, stages, inner, tasks), workers)
-    here = (_run_stage(stages[i], dataset, ctx, part) for i, part in alone)
+    told = replace(ctx, progress=progress)
+    here = (_run_stage(stages[i], dataset, told, part) for i, part in alone)
     for (i, part), result in zip([*tasks, *alone], itertools.chain(forked, here), strict=True):
         bar.set_postfix_str(stages[i].key)
         bar.update()

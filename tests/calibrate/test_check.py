@@ -8,6 +8,7 @@ import pytest
 
 from papa_analysis.calibrate import CHECK_COLUMNS, check_model, compare
 from papa_analysis.errors import InputError
+from papa_analysis.report.statistics import report_statistics
 from tests.calibrate.conftest import TINY
 
 
@@ -37,9 +38,21 @@ def test_true_twins_cover_the_observed_study(checked):
 
 
 def test_replicates_do_not_depend_on_their_number_nor_the_workers(tiny_study, true_actors, checked):
-    two = check_model(tiny_study, true_actors, replicates=2, random_state=2, config=TINY, jobs=2)
+    # the study's statistics given, shifted: the check sets the replicates against them
+    observed = report_statistics(tiny_study, random_state=0)
+    shifted = observed.assign(value=observed["value"] + 1.0)
+    two = check_model(
+        tiny_study, true_actors, replicates=2, random_state=2, config=TINY, jobs=2,
+        observed=shifted,
+    )  # fmt: skip
     first = checked.replicates[checked.replicates["replicate"] < 2].reset_index(drop=True)
     pd.testing.assert_frame_equal(two.replicates, first)
+    computed = checked.table["observed"].notna()
+    np.testing.assert_allclose(
+        two.table.loc[computed, "observed"], checked.table.loc[computed, "observed"] + 1.0
+    )
+    with pytest.raises(InputError, match="observed"):
+        check_model(tiny_study, true_actors, replicates=2, observed=observed.drop(columns="unit"))
 
 
 def _stats(values, group="g"):

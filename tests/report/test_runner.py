@@ -200,7 +200,7 @@ def test_an_error_of_the_session_work_is_the_stages_reason(tmp_path):
 def _pid_and_jobs(dataset, ctx, section):
     import os
 
-    section.add(Text(f"{os.getpid()} {ctx.jobs}"))
+    section.add(Text(f"{os.getpid()} {ctx.jobs} {ctx.progress}"))
 
 
 def test_a_stage_alone_runs_last_here_with_every_job(tmp_path):
@@ -212,9 +212,10 @@ def test_a_stage_alone_runs_last_here_with_every_job(tmp_path):
     ]
     result = build_report(
         load_dataset(EXAMPLE, frames=False), tmp_path / "r", stages, dataset_path=EXAMPLE,
-        context=Context(jobs=2),
+        context=Context(jobs=2), progress=True,
     )  # fmt: skip
     alone, side = (s.blocks[0].text.split() for s in result.sections[1:3])
-    assert alone == [str(os.getpid()), "2"]  # in the report's process, with its jobs
-    assert side[1] == "1"  # as every stage worker: one job
+    # in the report's process, with its jobs, and its own progress bar
+    assert alone == [str(os.getpid()), "2", "True"]
+    assert side[1:] == ["1", "False"]  # as every stage worker: one job, no bar
     assert [s.key for s in result.sections[1:3]] == ["alone", "side"]  # the report's order
