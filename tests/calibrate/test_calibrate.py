@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import contextlib
+import io
 import warnings
 
 import pandas as pd
@@ -23,11 +25,32 @@ from tests.calibrate.conftest import TINY
 
 
 @pytest.fixture(scope="module")
-def calibrated(tiny_study):
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        actors = calibrate(tiny_study, config=TINY, calibration_studies=2, random_state=0)
-    return actors, [str(w.message) for w in caught if issubclass(w.category, FitWarning)]
+def calibrated_files(tiny_study, tmp_path_factory):
+    """``papa calibrate`` of the tiny study, once: its folder, actors file and stderr.
+
+    The command line and the function are one computation (the calibration studies take
+    the data's design, not the protocol of ``config``), so the tests of the function read
+    the command's file.
+    """
+    folder = tmp_path_factory.mktemp("calibrated")
+    data = save_dataset(tiny_study, folder / "study")
+    actors = folder / "actors.toml"
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        code = main(["calibrate", str(data), "--out", str(actors), "--calibration-studies", "2",
+                     "--jobs", "2", "--no-progress"])  # fmt: skip
+    assert code == 0, err.getvalue()
+    assert f"wrote {actors}" in out.getvalue()
+    return data, actors, err.getvalue()
+
+
+@pytest.fixture(scope="module")
+def calibrated(calibrated_files):
+    _, actors, err = calibrated_files
+    prefix = "papa calibrate: warning: "
+    return read_actors(actors), [
+        line.removeprefix(prefix) for line in err.splitlines() if line.startswith(prefix)
+    ]
 
 
 def test_every_participant_gets_their_fitted_movements(tiny_study, calibrated):
@@ -104,13 +127,9 @@ def test_without_decisions_the_population_centre_decides(tiny_study):
         calibrate(object())
 
 
-def test_calibrate_then_check_puts_the_study_inside_its_twins(tiny_study, tmp_path, capsys):
+def test_calibrate_then_check_puts_the_study_inside_its_twins(calibrated_files, tmp_path, capsys):
     """The issue's done criterion, end to end through the command line."""
-    data = save_dataset(tiny_study, tmp_path / "study")
-    actors = tmp_path / "actors.toml"
-    assert main(["calibrate", str(data), "--out", str(actors), "--calibration-studies", "2",
-                 "--jobs", "2", "--no-progress"]) == 0  # fmt: skip
-    assert f"wrote {actors}" in capsys.readouterr().out
+    data, actors, _ = calibrated_files
     assert main(["calibrate", str(data), "--out", str(actors), "--no-decisions"]) == 1
     assert "already exists (pass --overwrite" in capsys.readouterr().err
     out = tmp_path / "check.csv"
