@@ -122,7 +122,8 @@ class DecisionStudy:
                 "DecisionStudy.like: the dataset has no experimental block of an HHI session; "
                 "the agent-scale fit calibrates on simulated HHI pairs"
             )
-        keys = blocks[["session_id", "block"]].astype({"session_id": str})
+        # dataset.actors() has a row per side of each block: one key per block
+        keys = blocks[["session_id", "block"]].astype({"session_id": str}).drop_duplicates()
         trials = dataset.trials.astype({"session_id": str}).merge(keys, on=["session_id", "block"])
         per_block = trials.groupby(["session_id", "block"]).size()
         n_blocks = int(keys.groupby("session_id").size().median())
