@@ -99,15 +99,21 @@ def run_notebook(source: Path, tmp_path: Path) -> tuple[list[Any], int]:
     converted = tmp_path / f"{source.stem}.ipynb"
     nbformat.write(nb, converted)
     nb = nbformat.read(converted, as_version=4)
+    km = KernelManager(kernel_name=KERNEL, kernel_spec_manager=_kernel_specs(tmp_path))
     client = NotebookClient(
         nb,
-        km=KernelManager(kernel_name=KERNEL, kernel_spec_manager=_kernel_specs(tmp_path)),
+        km=km,
         timeout=CELL_TIMEOUT_S,
         allow_errors=False,
         resources={"metadata": {"path": str(NOTEBOOKS)}},
     )
     start = time.perf_counter()
-    client.execute()
+    try:
+        # nbclient leaves a kernel manager it was given running: each notebook's kernel
+        # would stay alive, holding its memory, until the test worker exits
+        client.execute(cleanup_kc=True)
+    finally:
+        assert not km.is_alive(), f"{source.name}: its kernel is still running"
     print(f"{source.stem}: {time.perf_counter() - start:.1f} s")
 
     setup, *cells, check = nb.cells
