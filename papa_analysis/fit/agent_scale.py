@@ -84,15 +84,40 @@ def _previous_choice(design: Design) -> np.ndarray:
     return np.where(previous == 1.0, 1.0, np.where(previous == 0.0, -1.0, 0.0))
 
 
-def _regression(y: np.ndarray, covariate: np.ndarray, history: np.ndarray, what: str) -> np.ndarray:
+def _regression(
+    y: np.ndarray,
+    covariate: np.ndarray,
+    history: np.ndarray,
+    what: str,
+    groups: np.ndarray | None = None,
+) -> tuple[float, float, float]:
+    """``(intercept, slope, history)`` of the auxiliary logistic regression.
+
+    With ``groups`` (an integer per row), each group has its own intercept and the
+    intercept returned is their mean; groups whose scored choices are all alike carry no
+    information on the slopes (their intercept would be infinite) and are left out.
+    """
     rows = np.isfinite(y) & np.isfinite(covariate)
+    if groups is not None:
+        scored = groups[rows]
+        n_groups = int(scored.max()) + 1 if scored.size else 0
+        acted = np.bincount(scored, weights=y[rows], minlength=n_groups)
+        counts = np.bincount(scored, minlength=n_groups)
+        varied = (acted > 0) & (acted < counts)
+        rows &= np.isin(groups, np.flatnonzero(varied))
     if rows.sum() < 3 or y[rows].min() == y[rows].max():
         raise NotIdentifiableError(
             f"auxiliary_statistics: the {what} decisions do not vary ({int(rows.sum())} "
             "scored, all alike), so they show no dependence on the drive"
         )
-    x = np.column_stack([np.ones(rows.sum()), covariate[rows], history[rows]])
-    return _logistic_regression(x, y[rows], RIDGE * math.sqrt(rows.sum()))
+    if groups is None:
+        intercepts = np.ones((rows.sum(), 1))
+    else:
+        _, codes = np.unique(groups[rows], return_inverse=True)
+        intercepts = np.eye(codes.max() + 1)[codes]
+    x = np.column_stack([intercepts, covariate[rows], history[rows]])
+    b = _logistic_regression(x, y[rows], RIDGE * math.sqrt(rows.sum()), intercepts.shape[1])
+    return float(b[:-2].mean()), float(b[-2]), float(b[-1])
 
 
 def _hand_distances(
@@ -162,8 +187,8 @@ def _pickup_statistics(
         drive = delta["A"] * d["A"] / order["arm_length_A"].to_numpy(float) - delta["B"] * d[
             "B"
         ] / order["arm_length_B"].to_numpy(float)
-        b = _regression(design.y, drive, history, "pick-up")
-        out[f"log_distance_slope_{round(1000 * delay)}ms"] = math.log(max(-b[1], 1e-6))
+        _, slope, _ = _regression(design.y, drive, history, "pick-up")
+        out[f"log_distance_slope_{round(1000 * delay)}ms"] = math.log(max(-slope, 1e-6))
     return out
 
 
@@ -171,11 +196,16 @@ def _pass_statistics(
     dataset: Any, conditions: Sequence[str] | None, params: DecisionParams
 ) -> dict[str, float]:
     _, design = _decisions(dataset, PASS, conditions, params)
-    b = _regression(design.y, design.v, _previous_choice(design), "pass")
+    # One intercept per holder's sequence (a person in a block): people's thresholds
+    # differ, and pooled over them a person's own tendency would read as hysteresis (who
+    # passes often passed last time too) and flatten the slope.
+    intercept, slope, history = _regression(
+        design.y, design.v, _previous_choice(design), "pass", np.cumsum(design.start) - 1
+    )
     return {
-        "threshold": -b[0] / b[1],
-        "hysteresis_width": b[2] / abs(b[1]),
-        "log_distance_slope": math.log(max(b[1], 1e-6)),
+        "threshold": -intercept / slope,
+        "hysteresis_width": history / abs(slope),
+        "log_distance_slope": math.log(max(slope, 1e-6)),
     }
 
 
@@ -189,11 +219,14 @@ _STATISTICS: dict[str, Callable[[Any, Sequence[str] | None, DecisionParams], dic
 }
 
 
-def _logistic_regression(x: np.ndarray, y: np.ndarray, ridge: float) -> np.ndarray:
-    """Coefficients of ``logit P(y = 1) = x b`` by Newton's method (slopes ridge-penalised)."""
+def _logistic_regression(
+    x: np.ndarray, y: np.ndarray, ridge: float, n_intercepts: int = 1
+) -> np.ndarray:
+    """Coefficients of ``logit P(y = 1) = x b`` by Newton's method; the first
+    ``n_intercepts`` columns are intercepts, the slopes after them ridge-penalised."""
     b = np.zeros(x.shape[1])
     penalty = np.full(x.shape[1], ridge)
-    penalty[0] = 0.0
+    penalty[:n_intercepts] = 0.0
     for _ in range(100):
         p = 1.0 / (1.0 + np.exp(-(x @ b)))
         gradient = x.T @ (y - p) - penalty * b
