@@ -19,9 +19,10 @@ $(STAMP): requirements.lock pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --no-deps --require-hashes -r requirements.lock
 	$(BIN)/python -m pip install --quiet --no-deps -e .
+	$(BIN)/papa compile --jobs $(JOBS) --no-progress
 	touch $(STAMP)
 
-install: $(STAMP) ## create or refresh .venv from requirements.lock (the CLI is then .venv/bin/papa)
+install: $(STAMP) ## create or refresh .venv from requirements.lock and compile the kernels (papa compile)
 
 # The browser tests drive Debian's chromium with its chromium-driver. Installed when missing
 # and apt-get can (root, or passwordless sudo); otherwise those tests skip and say why (-rs).

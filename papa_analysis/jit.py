@@ -28,6 +28,7 @@ F = TypeVar("F", bound=Callable[..., Any])
 PACKAGE = __name__.split(".")[0]
 ROOT = Path(__file__).resolve().parent
 _PYTHON_ONLY: set[Callable[..., Any]] = set()
+_DISPATCHERS: list[Any] = []
 
 
 def njit_cached(func: F | None = None, **options: Any) -> Any:
@@ -62,7 +63,20 @@ def njit_cached(func: F | None = None, **options: Any) -> Any:
     dispatcher = njit(cache=True, **options)(func)
     if is_jitted(dispatcher):  # not under NUMBA_DISABLE_JIT=1
         _flush_if_stale(dispatcher, func)
+        _DISPATCHERS.append(dispatcher)
     return dispatcher
+
+
+def compiled_functions() -> tuple[Any, ...]:
+    """Every :func:`njit_cached` function of the modules imported so far, in import order.
+
+    Examples
+    --------
+    >>> from papa_analysis.simulate import kernel
+    >>> kernel.run_block in compiled_functions()
+    True
+    """
+    return tuple(_DISPATCHERS)
 
 
 def python_only(check: F) -> F:

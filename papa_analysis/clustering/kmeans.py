@@ -20,10 +20,10 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
-from numba import njit
 
 from papa_analysis.errors import InputError
 from papa_analysis.inputs import RandomState, check_integer, check_random_state, is_integer
+from papa_analysis.jit import njit_cached
 
 #: Lloyd iterations before giving up on a start that still changes assignments.
 MAX_ITER = 100
@@ -232,7 +232,7 @@ def _cluster_means(
     return np.where(counts[:, :, None] > 0, means, fallback)
 
 
-@njit(cache=True)
+@njit_cached
 def _assign(x: np.ndarray, centres: np.ndarray, labels: np.ndarray) -> bool:
     """Nearest centre of every point (first on ties, as ``argmin``); True if any changed."""
     n, p = x.shape
@@ -251,7 +251,7 @@ def _assign(x: np.ndarray, centres: np.ndarray, labels: np.ndarray) -> bool:
     return changed
 
 
-@njit(cache=True)
+@njit_cached
 def _means(x: np.ndarray, labels: np.ndarray, out: np.ndarray, empty: float) -> np.ndarray:
     """Cluster means into ``out`` (k, p); a cluster without points keeps ``out`` when
     ``empty`` is NaN, else gets ``empty`` in every coordinate. Returns the counts."""
@@ -271,7 +271,7 @@ def _means(x: np.ndarray, labels: np.ndarray, out: np.ndarray, empty: float) -> 
     return counts
 
 
-@njit(cache=True)
+@njit_cached
 def _lloyd(x: np.ndarray, centres: np.ndarray, labels: np.ndarray, max_iter: int) -> None:
     """Lloyd iterations from ``centres`` (updated in place) until no assignment changes."""
     labels[:] = -1
@@ -283,7 +283,7 @@ def _lloyd(x: np.ndarray, centres: np.ndarray, labels: np.ndarray, max_iter: int
             break
 
 
-@njit(cache=True)
+@njit_cached
 def _single_transfers(x: np.ndarray, labels: np.ndarray, k: int) -> None:
     """Move single points between clusters while a move lowers the SSE (Hartigan's rule).
 
@@ -323,7 +323,7 @@ def _single_transfers(x: np.ndarray, labels: np.ndarray, k: int) -> None:
         labels[best_i] = best_b
 
 
-@njit(cache=True)
+@njit_cached
 def _refine(points: np.ndarray, centres: np.ndarray, labels: np.ndarray, max_iter: int) -> None:
     """Lloyd, then single transfers, for every row of the batch (``centres`` updated)."""
     for m in range(points.shape[0]):
