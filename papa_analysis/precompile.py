@@ -52,15 +52,20 @@ def _report_statistics(study: Any) -> None:
         report_statistics(study, random_state=_SEED)
 
 
-def _decision_fits(study: Any) -> None:
+def _decisions(study: Any) -> None:
     import warnings
 
+    from papa_analysis.decisions import decision_tree_analysis
     from papa_analysis.fit import fit_pass, fit_pickup
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         fit_pickup(study, cv_folds=0, n_starts=1)
         fit_pass(study, cv_folds=0, n_starts=1)
+        # trees on decision tables (nominal attributes, missing values, elimination and
+        # cross-validation): code paths that trees on plain numbers do not reach
+        for decision in ("pickup", "pass"):
+            decision_tree_analysis(study, decision, min_num_obj=2, n_folds=2, conditions=None)
 
 
 def _timed(task: tuple[str, Callable[[Any], Any], Any]) -> tuple[str, float, Any]:
@@ -83,9 +88,9 @@ def precompile(*, jobs: int | None = 1, progress: bool = False) -> pd.DataFrame:
     Returns
     -------
     pandas.DataFrame
-        One row per task: ``task`` (``simulator``, ``trees and clusters``, ``report statistics``,
-        ``decision fits``) and ``seconds`` (wall time; about a second each when the cache
-        was already there).
+        One row per task: ``task`` (``simulator``, ``trees and clusters``, ``report
+        statistics``, ``decisions``: fits and trees) and ``seconds`` (wall time; about a
+        second each when the cache was already there).
 
     Examples
     --------
@@ -100,7 +105,7 @@ def precompile(*, jobs: int | None = 1, progress: bool = False) -> pd.DataFrame:
     study = done[0][2]
     second = [
         ("report statistics", _report_statistics, study),
-        ("decision fits", _decision_fits, study),
+        ("decisions", _decisions, study),
     ]
     done += parallel_map(_timed, second, jobs=jobs, progress=bar)
     rows = [{"task": name, "seconds": seconds} for name, seconds, _ in done]
