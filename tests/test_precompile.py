@@ -43,7 +43,7 @@ def test_a_second_precompile_loads_every_kernel_from_the_cache():
         "simulator",
         "trees and clusters",
         "report statistics",
-        "decision fits",
+        "decisions",
     ]
     loaded = {m for m, (hits, _) in result["stats"].items() if hits}
     assert loaded >= ENTRY_MODULES, sorted(ENTRY_MODULES - loaded)
