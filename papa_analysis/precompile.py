@@ -5,8 +5,8 @@ event detection are compiled by numba on their first call and cached on disk
 (:func:`papa_analysis.jit.njit_cached`); the first call after an installation therefore
 pays one to two minutes of CPU, and every process that reaches a kernel before the cache
 exists compiles it again, side by side. :func:`precompile` pays that once, on a tiny
-simulated study, in two rounds of two tasks (the analyses of the second round need the
-study of the first). ``make install`` runs it (``papa compile``).
+simulated study: the simulator beside the trees and clusters on plain numbers, then the
+analyses of that study in one process. ``make install`` runs it (``papa compile``).
 """
 
 from __future__ import annotations
@@ -102,11 +102,11 @@ def precompile(*, jobs: int | None = 1, progress: bool = False) -> pd.DataFrame:
     first = [("simulator", _simulator, None), ("trees and clusters", _trees_and_clusters, None)]
     bar = "compiling" if progress else None
     done = parallel_map(_timed, first, jobs=jobs, progress=bar)
+    # One process for the analyses: both would compile C4.5's decision-table paths, and
+    # two processes writing one function's cache index at once can each drop the other's
+    # entry, leaving it to be compiled again later.
     study = done[0][2]
-    second = [
-        ("report statistics", _report_statistics, study),
-        ("decisions", _decisions, study),
-    ]
-    done += parallel_map(_timed, second, jobs=jobs, progress=bar)
+    done += [_timed(("report statistics", _report_statistics, study))]
+    done += [_timed(("decisions", _decisions, study))]
     rows = [{"task": name, "seconds": seconds} for name, seconds, _ in done]
     return pd.DataFrame(rows, columns=["task", "seconds"])
