@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import os
 import shutil
 from pathlib import Path
 
@@ -11,9 +10,6 @@ import matplotlib
 import pytest
 
 matplotlib.use("Agg")
-os.environ.setdefault(
-    "NUMBA_CACHE_DIR", str(Path(__file__).resolve().parent.parent / ".cache" / "numba")
-)
 
 DATA = Path(__file__).parent / "data"
 EXAMPLE = DATA / "example-dataset"
