@@ -139,27 +139,24 @@ def _hand_distances(
     row_block, frame_block, point = hand_keys(table, frames)
     x, y, t = (frames[c].to_numpy(float) for c in ("x", "y", "time"))
     disc_x, disc_y = table["disc_x"].to_numpy(float), table["disc_y"].to_numpy(float)
-    out: list[dict[str, np.ndarray]] = [{} for _ in delays_s]
+    out = [{side: np.full(len(table), np.nan) for side in SIDES} for _ in delays_s]
     for code, side in enumerate(SIDES):
         keep = np.flatnonzero(
             (point == code) & (frame_block >= 0) & np.isfinite(x) & np.isfinite(y)
         )
         keep = keep[np.lexsort((t[keep], frame_block[keep]))]  # by block, then time (stable)
         blocks = frame_block[keep]
-        distances = [np.full(len(table), np.nan) for _ in delays_s]
         for block in np.unique(row_block):
             lo, hi = np.searchsorted(blocks, [block, block + 1])
             if lo == hi:
                 continue
             rows = np.flatnonzero(row_block == block)
             track = keep[lo:hi]
-            for distance, delay in zip(distances, delays_s, strict=True):
+            for by_side, delay in zip(out, delays_s, strict=True):
                 at = appear[rows] + delay
                 hx = np.interp(at, t[track], x[track], left=np.nan, right=np.nan)
                 hy = np.interp(at, t[track], y[track], left=np.nan, right=np.nan)
-                distance[rows] = np.hypot(hx - disc_x[rows], hy - disc_y[rows])
-        for by_side, distance in zip(out, distances, strict=True):
-            by_side[side] = distance
+                by_side[side][rows] = np.hypot(hx - disc_x[rows], hy - disc_y[rows])
     return out
 
 

@@ -247,16 +247,11 @@ def _stage_results(
     timings: list[dict[str, Any]] = [
         {"stage": "per-session work", "seconds": time.perf_counter() - start}
     ]
-    tasks = [
-        (i, part)
-        for i, stage in enumerate(stages)
-        if not stage.alone
-        for part in (stage.parts or (_WHOLE,))
-    ]
+    every = [(i, part) for i, stage in enumerate(stages) for part in (stage.parts or (_WHOLE,))]
+    tasks = [task for task in every if not stages[task[0]].alone]
+    alone = [task for task in every if stages[task[0]].alone]
     if workers > 1:  # heaviest first (stable): the last task to start is a short one
         tasks.sort(key=lambda task: -stages[task[0]].weight)
-    alone = [(i, part) for i, stage in enumerate(stages) if stage.alone
-             for part in (stage.parts or (_WHOLE,))]  # fmt: skip
     bar = tqdm(total=len(tasks) + len(alone), desc="report", disable=not progress, leave=False)
     done: dict[tuple[int, int], tuple[Section, list[dict[str, str]], float]] = {}
     forked = _fork_map(_stage_task, len(tasks), (dataset, stages, inner, tasks), workers)
