@@ -176,7 +176,8 @@ def _flush_if_stale(dispatcher: Any, func: Callable[..., Any]) -> None:
         pass  # an unwritable cache only means compiling again next time
 
 
-def _imported_files(path: Path) -> list[Path]:
+@cache  # each source_key walks its own closure: parse every file once per process
+def _imported_files(path: Path) -> tuple[Path, ...]:
     module = _module_name(path)
     files = []
     for node in ast.parse(path.read_bytes(), filename=str(path)).body:
@@ -188,7 +189,7 @@ def _imported_files(path: Path) -> list[Path]:
         else:
             continue
         files.extend(f for f in map(_file_of, names) if f is not None)
-    return files
+    return tuple(files)
 
 
 def _module_name(path: Path) -> str:

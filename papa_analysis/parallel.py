@@ -28,6 +28,9 @@ from papa_analysis.inputs import RandomState, check_integer, seed_sequence
 T = TypeVar("T")
 R = TypeVar("R")
 
+#: The variables that set the thread pools of OpenBLAS, MKL and OpenMP when a process starts.
+THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
+
 
 def default_jobs() -> int:
     """Number of CPU cores this process may use."""
@@ -35,6 +38,42 @@ def default_jobs() -> int:
         return len(os.sched_getaffinity(0))
     except AttributeError:  # not on Linux
         return os.cpu_count() or 1
+
+
+def share_cores(n_processes: int) -> int:
+    """Give this process's BLAS and OpenMP thread pools its share of the cores.
+
+    Every worker of a local pool calls it: each process's BLAS would otherwise start a
+    thread per core, and the idle threads of one spin on the cores the others compute on
+    (measured: the tests on 2 cores in 2 processes took 20-35 % longer). It also sets
+    :data:`THREAD_VARIABLES`, so processes this one starts get the same share.
+
+    Parameters
+    ----------
+    n_processes : int
+        How many processes run side by side on this machine's cores.
+
+    Returns
+    -------
+    int
+        The threads each pool may now use: the cores (:func:`default_jobs`) divided by
+        ``n_processes``, at least 1.
+
+    Examples
+    --------
+    >>> import multiprocessing
+    >>> with multiprocessing.get_context("fork").Pool(1) as pool:
+    ...     pool.apply(share_cores, (default_jobs(),))
+    1
+    """
+    from threadpoolctl import threadpool_limits
+
+    n_processes = check_integer(n_processes, "share_cores: n_processes", minimum=1)
+    threads = max(1, default_jobs() // n_processes)
+    for name in THREAD_VARIABLES:
+        os.environ[name] = str(threads)
+    threadpool_limits(threads)
+    return threads
 
 
 def spawn_seeds(random_state: RandomState, n: int) -> list[np.random.SeedSequence]:
@@ -146,7 +185,10 @@ def parallel_iter(
                 bar.update()
                 yield index, result
         else:
-            pool = ProcessPoolExecutor(max_workers=min(n_jobs, len(work)))
+            n_workers = min(n_jobs, len(work))
+            pool = ProcessPoolExecutor(
+                max_workers=n_workers, initializer=share_cores, initargs=(n_workers,)
+            )
             try:
                 yield from _completed(pool, func, work, bar)
             finally:

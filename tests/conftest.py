@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import shutil
 from pathlib import Path
 
@@ -12,6 +13,18 @@ import pytest
 matplotlib.use("Agg")
 
 DATA = Path(__file__).parent / "data"
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    # Test workers run side by side like a local pool's workers; the processes they start
+    # (notebook kernels, commands, clusters) inherit the share through the environment.
+    workers = os.environ.get("PYTEST_XDIST_WORKER_COUNT")
+    if workers:
+        from papa_analysis.parallel import share_cores
+
+        share_cores(int(workers))
+
+
 EXAMPLE = DATA / "example-dataset"
 
 

@@ -40,7 +40,7 @@ def study():
 
 def _assert_same_dataset(a, b):
     for name, table in a.tables().items():
-        pd.testing.assert_frame_equal(table, b.tables()[name], obj=name)
+        pd.testing.assert_frame_equal(table, b.tables()[name], obj=name, check_exact=True)
     assert a.meta.provenance == b.meta.provenance
 
 

@@ -50,8 +50,6 @@ import warnings
 from collections.abc import Sequence
 
 import numpy as np
-import ot
-from scipy.spatial.distance import cdist
 
 from papa_analysis.errors import InputError
 from papa_analysis.heatmaps._gridflow import EMDSolverError, grid_l1_transport
@@ -186,6 +184,11 @@ def _cell_size(grid: Histogram2D | None, cell_size: Sequence[float] | None) -> t
 
 
 def _euclidean(p: np.ndarray, q: np.ndarray, dx: float, dy: float) -> float:
+    # Imported here: POT imports scikit-learn and scipy.stats (2 s), which drawing a heat map
+    # or the city-block distance never need.
+    import ot
+    from scipy.spatial.distance import cdist
+
     diff = (p - q).ravel()
     sources, sinks = np.flatnonzero(diff > 0), np.flatnonzero(diff < 0)
     if sources.size == 0 or sinks.size == 0:

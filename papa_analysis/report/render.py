@@ -151,10 +151,16 @@ def _render_block(block: object, out: Path) -> tuple[str, str]:
 
 def drawn(block: Figure) -> DrawnFigure:
     """Draw ``block``'s figure to PNG and SVG bytes, and close it."""
+    figure = block.figure
+    # Lay the figure out and find its tight box once, for both files: with "tight" and a
+    # layout engine each savefig draws the figure twice, measuring every text again.
+    figure.draw_without_rendering()
+    box = figure.get_tightbbox().padded(plt.rcParams["savefig.pad_inches"])
+    figure.set_layout_engine("none")
     png, svg = io.BytesIO(), io.BytesIO()
-    block.figure.savefig(png, format="png", dpi=FIGURE_DPI, bbox_inches="tight")
-    block.figure.savefig(svg, format="svg", bbox_inches="tight")
-    plt.close(block.figure)
+    figure.savefig(png, format="png", dpi=FIGURE_DPI, bbox_inches=box)
+    figure.savefig(svg, format="svg", bbox_inches=box)
+    plt.close(figure)
     return DrawnFigure(block.name, png.getvalue(), svg.getvalue(), block.caption)
 
 

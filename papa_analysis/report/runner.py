@@ -40,7 +40,7 @@ from papa_analysis.errors import InputError, PapaError
 from papa_analysis.inputs import require_instance
 from papa_analysis.io.dataset import Dataset
 from papa_analysis.io.paths import as_path
-from papa_analysis.parallel import default_jobs
+from papa_analysis.parallel import default_jobs, share_cores
 from papa_analysis.report.document import Comparison, Figure, Missing, Section, Table, Text
 from papa_analysis.report.render import FIGURE_STYLE, drawn, write_outputs
 
@@ -475,11 +475,15 @@ def _fork_map(
             for i in range(n):
                 yield func(i)
             return
+        n_workers = min(workers, n)
         pool = ProcessPoolExecutor(
-            max_workers=min(workers, n), mp_context=multiprocessing.get_context("fork")
+            max_workers=n_workers,
+            mp_context=multiprocessing.get_context("fork"),
+            initializer=share_cores,
+            initargs=(n_workers,),
         )
         try:
-            futures = [pool.submit(_one_thread, func, i) for i in range(n)]
+            futures = [pool.submit(func, i) for i in range(n)]
             if meanwhile is not None:
                 meanwhile()
             for future in futures:
@@ -488,14 +492,6 @@ def _fork_map(
             pool.shutdown(wait=True, cancel_futures=True)
     finally:
         _FORKED = None
-
-
-def _one_thread(func: Callable[[int], Any], i: int) -> Any:
-    from threadpoolctl import threadpool_limits
-
-    # one core per task: BLAS threads of side-by-side tasks would contend for the cores
-    with threadpool_limits(1):
-        return func(i)
 
 
 def dataset_hash(path: str | Path) -> str:

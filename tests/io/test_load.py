@@ -72,8 +72,10 @@ def test_frames_are_stored_sorted_whatever_their_order_in_memory(tmp_path):
     for folder in (in_order, out):
         frames = load_dataset(folder).frames
         expected = frames.sort_values(key, kind="stable").reset_index(drop=True)
-        pd.testing.assert_frame_equal(frames, expected)
-    pd.testing.assert_frame_equal(load_dataset(out).frames, load_dataset(in_order).frames)
+        pd.testing.assert_frame_equal(frames, expected, check_exact=True)
+    pd.testing.assert_frame_equal(
+        load_dataset(out).frames, load_dataset(in_order).frames, check_exact=True
+    )
 
 
 def test_subset_of_sessions_and_columns(tmp_path):

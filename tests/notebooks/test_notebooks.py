@@ -106,6 +106,7 @@ def run_notebook(source: Path, tmp_path: Path) -> tuple[list[Any], int]:
         timeout=CELL_TIMEOUT_S,
         allow_errors=False,
         resources={"metadata": {"path": str(NOTEBOOKS)}},
+        shutdown_kernel="immediate",
     )
     start = time.perf_counter()
     try:

@@ -45,7 +45,7 @@ def test_replicates_are_reproducible_and_independent_of_their_number(study):
     design, actors = study_design(study), Actors.from_simulated(study)
     two = simulate_twins(design, actors, replicates=2, random_state=3, config=TINY)
     one = simulate_twins(design, actors, replicates=1, random_state=3, config=TINY, jobs=2)
-    pd.testing.assert_frame_equal(one[0].frames, two[0].frames)
+    pd.testing.assert_frame_equal(one[0].frames, two[0].frames, check_exact=True)
     assert not two[0].frames["x"].equals(two[1].frames["x"])
 
 
