@@ -422,9 +422,9 @@ def session_dataset(dataset: Dataset, session_id: str, path: Path | None = None)
     """
 
     def rows(table: pd.DataFrame) -> pd.DataFrame:
-        return table[(table["session_id"].astype(str) == session_id).to_numpy()].reset_index(
-            drop=True
-        )
+        # compared as stored: a categorical column compares its codes, where converting the
+        # frames' column to strings first took longer than cutting the session out
+        return table[(table["session_id"] == session_id).to_numpy()].reset_index(drop=True)
 
     if path is None:
         frames = rows(dataset.frames)
