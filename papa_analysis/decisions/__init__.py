@@ -18,6 +18,7 @@ if TYPE_CHECKING:
     from papa_analysis.decisions.datasets import (
         candidate_attributes,
         decision_table,
+        decision_tables,
         pass_decisions,
         pickup_decisions,
     )

@@ -194,7 +194,10 @@ def pickup_decisions(
     {'trial': [1, 2], 'pickup_side': ['A', 'B']}
     """
     require_dataset(dataset, "pickup_decisions: dataset")
-    table = _trial_table(dataset, conditions, phases, max_lag_s)
+    return _pickup_rows(_trial_table(dataset, conditions, phases, max_lag_s))
+
+
+def _pickup_rows(table: pd.DataFrame) -> pd.DataFrame:
     return table[list(KEY_COLUMNS) + list(PICKUP_LABELS) + list(PICKUP_ATTRIBUTES)].reset_index(
         drop=True
     )
@@ -238,7 +241,10 @@ def pass_decisions(
     {'trial': [1, 2], 'holder_side': ['A', 'B'], 'passed': [False, False]}
     """
     require_dataset(dataset, "pass_decisions: dataset")
-    table = _trial_table(dataset, conditions, phases, max_lag_s)
+    return _pass_rows(_trial_table(dataset, conditions, phases, max_lag_s))
+
+
+def _pass_rows(table: pd.DataFrame) -> pd.DataFrame:
     table = table[table["pickup_side"].notna()].copy()
     if table.empty:
         raise InputError("trials: no trial was picked up (pickup_side is missing on every trial)")
@@ -297,10 +303,63 @@ def decision_table(dataset: Any, decision: Decision, **options: Any) -> pd.DataF
     return _BUILDERS[decision_kind(decision).name](dataset, **options)
 
 
-#: Each decision's table builder and candidate attributes, by name.
+def decision_tables(
+    dataset: Any,
+    decisions: Sequence[Decision] = ("pickup", "pass"),
+    *,
+    conditions: Sequence[str] | None = None,
+    phases: Sequence[str] | None = ("experimental",),
+    max_lag_s: float = 0.1,
+) -> dict[str, pd.DataFrame]:
+    """Several decisions' tables from one pass over the trials.
+
+    The same tables as :func:`decision_table` gives one by one, at the cost of one: the
+    trials, the actors and the hand positions at each disc's appearance are gathered once.
+
+    Parameters
+    ----------
+    dataset : papa_analysis.io.Dataset
+        The study.
+    decisions : sequence of {"pickup", "pass"}
+        Which tables.
+    conditions, phases, max_lag_s
+        As :func:`pickup_decisions`.
+
+    Returns
+    -------
+    dict of str to pandas.DataFrame
+        Each decision's table (:func:`pickup_decisions`, :func:`pass_decisions`), by its
+        name, in the order of ``decisions``.
+
+    Raises
+    ------
+    InputError
+        For an unknown decision, or as the builders raise.
+
+    Examples
+    --------
+    >>> from papa_analysis.io import load_dataset
+    >>> tables = decision_tables(load_dataset("tests/data/example-dataset"))
+    >>> {name: len(table) for name, table in tables.items()}
+    {'pickup': 12, 'pass': 12}
+    """
+    require_dataset(dataset, "decision_tables: dataset")
+    if isinstance(decisions, str):
+        raise InputError(f"decisions: expected a sequence of decisions, got {decisions!r}")
+    names = [decision_kind(d).name for d in decisions]
+    table = _trial_table(dataset, conditions, phases, max_lag_s)
+    return {name: _ROWS[name](table) for name in names}
+
+
+#: Each decision's table builder, the rows it keeps of the trial table, and its candidate
+#: attributes, by name.
 _BUILDERS: dict[str, Callable[..., pd.DataFrame]] = {
     PICKUP.name: pickup_decisions,
     PASS.name: pass_decisions,
+}
+_ROWS: dict[str, Callable[[pd.DataFrame], pd.DataFrame]] = {
+    PICKUP.name: _pickup_rows,
+    PASS.name: _pass_rows,
 }
 _ATTRIBUTES: dict[str, dict[str, str]] = {
     PICKUP.name: PICKUP_ATTRIBUTES,

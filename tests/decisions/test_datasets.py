@@ -16,6 +16,7 @@ from papa_analysis.decisions.datasets import (
     PICKUP_LABELS,
     candidate_attributes,
     decision_table,
+    decision_tables,
     pass_decisions,
     pickup_decisions,
 )
@@ -176,6 +177,25 @@ def test_decision_table_and_candidates(example):
         candidate_attributes("drop")
     with pytest.raises(InputError, match="expected 'pickup' or 'pass'"):
         decision_table(example, "drop")
+
+
+def test_decision_tables_are_the_tables_one_by_one():
+    from papa_analysis.simulate import Protocol, StudyConfig, simulate_study
+
+    config = StudyConfig(protocol=Protocol(n_blocks=2, n_trials=15))
+    study = simulate_study(n_hhi=2, n_deception=1, n_informed=0, random_state=4, config=config)
+    options = {"conditions": ["HHI", "HAI-deception"], "phases": None, "max_lag_s": 0.05}
+    both = decision_tables(study, ["pass", "pickup"], **options)
+    assert list(both) == ["pass", "pickup"]
+    for name, table in both.items():
+        pd.testing.assert_frame_equal(
+            table, decision_table(study, name, **options), check_exact=True
+        )
+    assert list(decision_tables(study, ["pickup"])) == ["pickup"]
+    with pytest.raises(InputError, match="expected 'pickup' or 'pass'"):
+        decision_tables(study, ["pickup", "drop"])
+    with pytest.raises(InputError, match="expected a sequence of decisions"):
+        decision_tables(study, "pickup")
 
 
 def test_bad_inputs(example):

@@ -10,7 +10,7 @@ import pandas as pd
 from papa_analysis.coverage import no_block, sessions_without_phase, warn_left_out
 from papa_analysis.decisions import decision_tree_analysis, model_prediction, tree_figure
 from papa_analysis.decisions.analysis import paper_tree
-from papa_analysis.decisions.datasets import decision_table
+from papa_analysis.decisions.datasets import decision_tables
 from papa_analysis.errors import NotIdentifiableError
 from papa_analysis.fit import fit_pass, fit_pickup
 from papa_analysis.io.dataset import Dataset
@@ -51,10 +51,7 @@ def _session_tables(one: Dataset, ctx: Context) -> dict[str, pd.DataFrame] | Non
     block: the whole-study table leaves that session out, and says so)."""
     if sessions_without_phase(one.blocks, STUDY_PHASES):
         return None
-    return {
-        d: decision_table(one, d, conditions=("HHI",), phases=STUDY_PHASES)
-        for d in ("pickup", "pass")
-    }
+    return decision_tables(one, ("pickup", "pass"), conditions=("HHI",), phases=STUDY_PHASES)
 
 
 #: The HHI decision tables, built one session at a time (the hand positions at each
