@@ -57,11 +57,11 @@ def lazy_exports(
         if name not in where:
             raise AttributeError(f"module {package!r} has no attribute {name!r}")
         value = getattr(importlib.import_module(where[name]), name)
-        setattr(sys.modules[package], name, value)  # later lookups no longer come here
+        setattr(package_module, name, value)  # later lookups no longer come here
         return value
 
     def __dir__() -> list[str]:
-        return sorted(set(vars(sys.modules[package])) | set(names))
+        return sorted(set(vars(package_module)) | set(names))
 
     return __getattr__, __dir__, names
 

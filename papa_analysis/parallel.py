@@ -45,7 +45,8 @@ def share_cores(n_processes: int) -> int:
 
     Every worker of a local pool calls it: each process's BLAS would otherwise start a
     thread per core, and the idle threads of one spin on the cores the others compute on
-    (measured: the tests on 2 cores in 2 processes took 20-35 % longer). It also sets
+    (measured: the fit, decision and calibration tests on 2 cores in 2 processes took
+    8-11 % longer). It also sets
     :data:`THREAD_VARIABLES`, so processes this one starts get the same share.
 
     Parameters

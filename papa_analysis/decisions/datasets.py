@@ -300,7 +300,9 @@ def decision_table(dataset: Any, decision: Decision, **options: Any) -> pd.DataF
     >>> len(decision_table(load_dataset("tests/data/example-dataset"), "pickup")) > 0
     True
     """
-    return _BUILDERS[decision_kind(decision).name](dataset, **options)
+    name = decision_kind(decision).name
+    require_dataset(dataset, "decision_table: dataset")
+    return decision_tables(dataset, [name], **options)[name]
 
 
 def decision_tables(
@@ -334,7 +336,7 @@ def decision_tables(
     Raises
     ------
     InputError
-        For an unknown decision, or as the builders raise.
+        For an empty or unknown list of decisions, or as the builders raise.
 
     Examples
     --------
@@ -344,19 +346,16 @@ def decision_tables(
     {'pickup': 12, 'pass': 12}
     """
     require_dataset(dataset, "decision_tables: dataset")
-    if isinstance(decisions, str):
-        raise InputError(f"decisions: expected a sequence of decisions, got {decisions!r}")
+    if isinstance(decisions, str) or not isinstance(decisions, Sequence) or not decisions:
+        raise InputError(
+            f"decisions: expected a non-empty sequence of 'pickup'/'pass', got {decisions!r}"
+        )
     names = [decision_kind(d).name for d in decisions]
     table = _trial_table(dataset, conditions, phases, max_lag_s)
     return {name: _ROWS[name](table) for name in names}
 
 
-#: Each decision's table builder, the rows it keeps of the trial table, and its candidate
-#: attributes, by name.
-_BUILDERS: dict[str, Callable[..., pd.DataFrame]] = {
-    PICKUP.name: pickup_decisions,
-    PASS.name: pass_decisions,
-}
+#: The rows each decision keeps of the trial table, and its candidate attributes, by name.
 _ROWS: dict[str, Callable[[pd.DataFrame], pd.DataFrame]] = {
     PICKUP.name: _pickup_rows,
     PASS.name: _pass_rows,

@@ -194,8 +194,9 @@ def test_decision_tables_are_the_tables_one_by_one():
     assert list(decision_tables(study, ["pickup"])) == ["pickup"]
     with pytest.raises(InputError, match="expected 'pickup' or 'pass'"):
         decision_tables(study, ["pickup", "drop"])
-    with pytest.raises(InputError, match="expected a sequence of decisions"):
-        decision_tables(study, "pickup")
+    for bad in ("pickup", [], None):
+        with pytest.raises(InputError, match="expected a non-empty sequence of 'pickup'/'pass'"):
+            decision_tables(study, bad)
 
 
 def test_bad_inputs(example):
