@@ -17,7 +17,12 @@ from collections.abc import Sequence
 from pathlib import Path
 
 import matplotlib.pyplot as plt
+import numpy as np
 import pandas as pd
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.colors import to_rgba
+from matplotlib.figure import Figure as MplFigure
+from matplotlib.transforms import Bbox
 from PIL import Image
 
 from papa_analysis.report.document import (
@@ -150,18 +155,46 @@ def _render_block(block: object, out: Path) -> tuple[str, str]:
 
 
 def drawn(block: Figure) -> DrawnFigure:
-    """Draw ``block``'s figure to PNG and SVG bytes, and close it."""
+    """Draw ``block``'s figure to PNG and SVG bytes, cropped to its tight box, and close it."""
     figure = block.figure
-    # Lay the figure out and find its tight box once, for both files: with "tight" and a
-    # layout engine each savefig draws the figure twice, measuring every text again.
-    figure.draw_without_rendering()
-    box = figure.get_tightbbox().padded(plt.rcParams["savefig.pad_inches"])
+    figure.set_dpi(FIGURE_DPI)
+    # One raster draw lays the figure out (its layout engine runs as it draws) and paints
+    # the PNG's pixels; the tight box is measured from that draw and the PNG cut from it.
+    # ``savefig(bbox_inches="tight")`` would draw every figure twice more, measuring every
+    # text again.
+    canvas = FigureCanvasAgg(figure)
+    canvas.draw()
+    tight = figure.get_tightbbox(canvas.get_renderer())
+    box = tight.padded(plt.rcParams["savefig.pad_inches"])
     figure.set_layout_engine("none")
-    png, svg = io.BytesIO(), io.BytesIO()
-    figure.savefig(png, format="png", dpi=FIGURE_DPI, bbox_inches=box)
+    png = io.BytesIO()
+    if _inside(tight, figure):
+        _cut(canvas, box).save(png, format="png", dpi=(FIGURE_DPI, FIGURE_DPI))
+    else:  # drawn partly off the canvas (a legend put beside the axes): draw it again
+        figure.savefig(png, format="png", dpi=FIGURE_DPI, bbox_inches=box)
+    svg = io.BytesIO()
     figure.savefig(svg, format="svg", bbox_inches=box)
     plt.close(figure)
     return DrawnFigure(block.name, png.getvalue(), svg.getvalue(), block.caption)
+
+
+def _inside(box: Bbox, figure: MplFigure) -> bool:
+    """Whether ``box`` (inches) lies on the figure's canvas."""
+    width, height = figure.get_size_inches()
+    return box.x0 >= 0 and box.y0 >= 0 and box.x1 <= width and box.y1 <= height
+
+
+def _cut(canvas: FigureCanvasAgg, box: Bbox) -> Image.Image:
+    """The canvas's pixels under ``box`` (inches); where the box overhangs the canvas (its
+    padding), the figure's background colour, as ``savefig`` paints it there."""
+    dpi = canvas.figure.dpi
+    pixels = Image.fromarray(np.asarray(canvas.buffer_rgba()))
+    left, top = round(box.x0 * dpi), pixels.height - round(box.y1 * dpi)
+    size = (round(box.x1 * dpi) - left, pixels.height - round(box.y0 * dpi) - top)
+    background = tuple(round(255 * c) for c in to_rgba(canvas.figure.get_facecolor()))
+    out = Image.new("RGBA", size, background)
+    out.paste(pixels, (-left, -top))
+    return out
 
 
 def _render_figure(block: DrawnFigure, out: Path) -> tuple[str, str]:
