@@ -204,7 +204,12 @@ def _coerce(
             if bad.any() and text[bad].str.fullmatch(r"-?\d+,\d+").any():
                 hint = " (decimal commas? use '.' as decimal mark)"
             problem = row_problem(
-                schema.name, file, spec.name, bad, raw.to_numpy(), f"expected a number{hint}"
+                schema.name,
+                file,
+                spec.name,
+                bad,
+                raw.to_numpy() if bad.any() else None,
+                f"expected a number{hint}",
             )
             values = numbers.astype("float64")
         elif pd.api.types.is_bool_dtype(raw.dtype) or not pd.api.types.is_numeric_dtype(raw.dtype):
@@ -238,7 +243,12 @@ def _coerce(
         values = pd.Series(pd.array(np.where(truthy, True, False), dtype="boolean"))
         values[missing] = pd.NA
         return values, row_problem(
-            schema.name, file, spec.name, bad, raw.to_numpy(), "expected true or false"
+            schema.name,
+            file,
+            spec.name,
+            bad,
+            raw.to_numpy() if bad.any() else None,
+            "expected true or false",
         )
     raise NotImplementedError(f"schema type {kind!r} of {schema.name}.{spec.name} is not supported")
 
@@ -276,7 +286,7 @@ def _value_problems(
                 file,
                 spec.name,
                 long,
-                values.to_numpy(),
+                values.to_numpy() if long.any() else None,
                 f"expected at most {spec.max_length} characters (ids name files on disk)",
             )
         )
@@ -317,8 +327,7 @@ def _value_problems(
 def _too_long(values: pd.Series, limit: int) -> np.ndarray:
     """Rows whose text is longer than ``limit``; categoricals are judged once per category."""
     if isinstance(values.dtype, pd.CategoricalDtype):
-        long = [c for c in values.cat.categories if len(str(c)) > limit]
-        return values.isin(long).to_numpy()
+        return _per_category(values, [len(str(c)) > limit for c in values.cat.categories])
     return (values.astype("string").str.len() > limit).fillna(False).to_numpy(dtype=bool)
 
 
@@ -335,8 +344,15 @@ def _allowed_mask(values: pd.Series, spec: FieldSpec) -> np.ndarray | None:
     else:
         rx = re.compile(spec.pattern)  # type: ignore[arg-type]
         ok = np.array([isinstance(u, str) and rx.fullmatch(u) is not None for u in uniques])
-    good = set(uniques[ok].tolist())
-    return values.isin(list(good)).to_numpy()
+    if isinstance(values.dtype, pd.CategoricalDtype):
+        return _per_category(values, ok)
+    return values.isin(uniques[ok].tolist()).to_numpy()
+
+
+def _per_category(values: pd.Series, judged: Sequence[bool] | np.ndarray) -> np.ndarray:
+    """Each row's category's judgement (False for a missing value), through the codes."""
+    codes = values.cat.codes.to_numpy()
+    return np.append(np.asarray(judged, dtype=bool), False)[codes]
 
 
 def check_keys(

@@ -110,24 +110,27 @@ class _Tracks:
     frames: pd.DataFrame
     code: np.ndarray  # each row's track
     first: np.ndarray  # each track's first row
+    trial: np.ndarray  # each track's trial (numbered in order)
     label: np.ndarray  # each track's trial label
     point: np.ndarray  # each track's point
 
     @classmethod
     def of(cls, frames: pd.DataFrame, labels: pd.DataFrame) -> _Tracks:
-        trial = frames.groupby(TRIAL_KEY, sort=True, observed=True).ngroup().to_numpy()
-        point, _ = pd.factorize(frames["point"])
-        new = np.ones(len(frames), dtype=bool)
-        new[1:] = (trial[1:] != trial[:-1]) | (point[1:] != point[:-1])
+        # The frames are sorted by trial, point and time: a track starts on the first row
+        # and wherever the trial or the point differs from the row before.
+        new_trial = _starts_of_runs([frames[c] for c in TRIAL_KEY])
+        new = new_trial | _starts_of_runs([frames["point"]])
         first = np.flatnonzero(new)
-        present = frames[TRIAL_KEY].drop_duplicates().sort_values(TRIAL_KEY)
+        trial = np.cumsum(new_trial) - 1
+        present = frames[TRIAL_KEY].iloc[np.flatnonzero(new_trial)]
         named = present.merge(labels, on=TRIAL_KEY, how="left")["label"].to_numpy(dtype=object)
         return cls(
             frames,
             np.cumsum(new) - 1,
             first,
+            trial[first],
             named[trial[first]],
-            frames["point"].astype(str).to_numpy()[first],
+            frames["point"].iloc[first].astype(str).to_numpy(),
         )
 
     def starts(self) -> pd.DataFrame:
@@ -138,7 +141,17 @@ class _Tracks:
         rows = np.flatnonzero(valid)[at]
         out = self.frames.iloc[rows][[*TRIAL_KEY, "point", "x", "y", "z"]].reset_index(drop=True)
         out["point"] = self.point[tracks]
-        return out.assign(_label=self.label[tracks])
+        return out.assign(_trial=self.trial[tracks], _label=self.label[tracks])
+
+
+def _starts_of_runs(columns: list[pd.Series]) -> np.ndarray:
+    """Whether each row starts a run of rows equal in every one of ``columns``."""
+    new = np.zeros(len(columns[0]), dtype=bool)
+    new[:1] = True
+    for column in columns:
+        codes, _ = pd.factorize(column)  # missing values are one code, -1
+        new[1:] |= codes[1:] != codes[:-1]
+    return new
 
 
 def places(values: pd.Series | np.ndarray) -> str:
@@ -159,37 +172,40 @@ def _sides(starts: pd.DataFrame, g: TaskGeometry) -> list[tuple[str, str]]:
     other = {"hand_A": rest["hand_B"], "hand_B": rest["hand_A"]}
     out = []
     xy = starts[["x", "y"]].to_numpy(dtype="float64")
-    for hand, side in (("hand_A", "A"), ("hand_B", "B")):
-        mine = starts["point"].to_numpy() == hand
+    point, trial = starts["point"].to_numpy(), starts["_trial"].to_numpy()
+    # each trial's starting y of either hand (one track per trial and hand: frames sorted)
+    start_y = np.full((2, trial.max() + 1 if trial.size else 0), np.nan)
+    label = np.empty(start_y.shape[1], dtype=object)
+    label[trial] = starts["_label"].to_numpy()
+    for i, (hand, side) in enumerate((("hand_A", "A"), ("hand_B", "B"))):
+        mine = point == hand
+        start_y[i, trial[mine]] = xy[mine, 1]
         if not mine.any():
             continue
         near = np.linalg.norm(xy[mine] - rest[hand], axis=1)
         far = np.linalg.norm(xy[mine] - other[hand], axis=1)
         wrong = far < near
         if wrong.mean() > 0.5:
-            where = starts.loc[mine, "_label"].to_numpy()[wrong]
             out.append(
                 (
                     "hand-side",
                     f"{hand} starts {int(wrong.sum())} of {wrong.size} trials nearer side "
                     f"{'B' if side == 'A' else 'A'}'s rest position than side {side}'s, in "
-                    f"{places(where)}",
+                    f"{places(starts['_label'].to_numpy()[mine][wrong])}",
                 )
             )
-    pivot = starts.pivot_table(index=[*TRIAL_KEY, "_label"], columns="point", values="y")
-    if {"hand_A", "hand_B"} <= set(pivot.columns):
-        mid = g.table_width_m / 2
-        both = pivot.dropna(subset=["hand_A", "hand_B"])
-        same = np.sign(both["hand_A"] - mid) == np.sign(both["hand_B"] - mid)
-        if same.mean() > 0.5:
-            out.append(
-                (
-                    "hands-one-side",
-                    f"both hands start on the same side of the table in {int(same.sum())} of "
-                    f"{same.size} trials, in "
-                    f"{places(both.index.get_level_values('_label')[same])}",
-                )
+    both = np.isfinite(start_y).all(axis=0)
+    same = np.sign(start_y[0, both] - g.table_width_m / 2) == np.sign(
+        start_y[1, both] - g.table_width_m / 2
+    )
+    if both.any() and same.mean() > 0.5:
+        out.append(
+            (
+                "hands-one-side",
+                f"both hands start on the same side of the table in {int(same.sum())} of "
+                f"{same.size} trials, in {places(label[both][same])}",
             )
+        )
     return out
 
 
