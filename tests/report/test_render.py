@@ -32,7 +32,8 @@ def _savefig_tight(fig: plt.Figure) -> Image.Image:
 @pytest.mark.parametrize("legend_outside", [False, True])
 def test_png_is_the_tight_figure_savefig_draws(legend_outside):
     expected = _savefig_tight(_figure(legend_outside))
-    out = drawn(Figure("f", _figure(legend_outside), "caption"))
+    figure = _figure(legend_outside)
+    out = drawn(Figure("f", figure, "caption"))
     png = Image.open(io.BytesIO(out.png)).convert("RGB")
     assert abs(png.width - expected.width) <= 2 and abs(png.height - expected.height) <= 2
     # PNG stores dots per metre
@@ -41,7 +42,7 @@ def test_png_is_the_tight_figure_savefig_draws(legend_outside):
     ink = [(np.asarray(im) < 128).any(axis=2).mean() for im in (png, expected)]
     assert ink[0] == pytest.approx(ink[1], rel=0.1)
     assert out.svg.startswith(b"<?xml")
-    assert not plt.get_fignums()  # drawn closes the figure
+    assert figure.number not in plt.get_fignums()  # drawn closes the figure
 
 
 def test_the_padding_is_the_figure_background():
