@@ -17,6 +17,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 import pandas as pd
+import pyarrow as pa
+import pyarrow.compute as pc
 
 from papa_analysis.geometry import TaskGeometry
 from papa_analysis.io.problems import SHOW_ROWS, Problem, row_problem
@@ -165,6 +167,28 @@ def _is_missing_text(raw: pd.Series, missing: Sequence[str]) -> np.ndarray:
     return (raw.isna() | raw.isin(list(missing))).to_numpy()
 
 
+def _plain_numbers(raw: pd.Series, missing: np.ndarray) -> pd.Series | None:
+    """The numbers of a text column every value of which is plain number text, or None.
+
+    Arrow parses a column of text (as a CSV file is read) some twenty times faster than
+    ``pandas.to_numeric``, and gives the same numbers wherever it accepts the text. It
+    refuses anything else (padding, decimal commas, units), and a value of text "nan" must be
+    reported rather than read as missing, so for those columns None sends the caller to the
+    judgement of each value.
+    """
+    if not isinstance(raw.array, pd.arrays.ArrowStringArray):
+        return None
+    text = pa.array(raw.array)  # the column's own Arrow data, not a copy
+    text = pc.if_else(pa.array(missing), pa.scalar(None, text.type), text)
+    try:
+        numbers = pc.cast(text, pa.float64()).to_numpy(zero_copy_only=False)
+    except pa.ArrowInvalid:
+        return None
+    if np.isnan(numbers[~missing]).any():
+        return None
+    return pd.Series(numbers, index=raw.index)
+
+
 def _coerce(
     raw: pd.Series, spec: FieldSpec, schema: TableSchema, file: str, stored_types: bool
 ) -> tuple[pd.Series, Problem | None]:
@@ -197,21 +221,23 @@ def _coerce(
     if kind in ("number", "integer"):
         if textual:
             missing = _is_missing_text(raw, schema.missing_values)
-            text = raw.astype("string").str.strip()
-            numbers = pd.to_numeric(text.mask(missing), errors="coerce")
-            bad = numbers.isna().to_numpy() & ~missing
-            hint = ""
-            if bad.any() and text[bad].str.fullmatch(r"-?\d+,\d+").any():
-                hint = " (decimal commas? use '.' as decimal mark)"
-            problem = row_problem(
-                schema.name,
-                file,
-                spec.name,
-                bad,
-                raw.to_numpy() if bad.any() else None,
-                f"expected a number{hint}",
-            )
-            values = numbers.astype("float64")
+            values, problem = _plain_numbers(raw, missing), None
+            if values is None:  # some value is not plain number text: judge every value
+                text = raw.astype("string").str.strip()
+                numbers = pd.to_numeric(text.mask(missing), errors="coerce")
+                bad = numbers.isna().to_numpy() & ~missing
+                hint = ""
+                if bad.any() and text[bad].str.fullmatch(r"-?\d+,\d+").any():
+                    hint = " (decimal commas? use '.' as decimal mark)"
+                problem = row_problem(
+                    schema.name,
+                    file,
+                    spec.name,
+                    bad,
+                    raw.to_numpy() if bad.any() else None,
+                    f"expected a number{hint}",
+                )
+                values = numbers.astype("float64")
         elif pd.api.types.is_bool_dtype(raw.dtype) or not pd.api.types.is_numeric_dtype(raw.dtype):
             return raw, Problem(
                 schema.name, file, f"expected a number, got a {raw.dtype} column", spec.name
