@@ -96,6 +96,29 @@ def trial_events(dataset: object) -> pd.DataFrame:
     return derive_events(dataset)
 
 
+@dataclass(frozen=True)
+class _Events:
+    """A block's trial events as arrays, read once for all of its movements."""
+
+    side: dict[str, np.ndarray]  # side columns present: "A", "B" or None
+    time: dict[str, np.ndarray]  # time columns present, NaN where missing
+    color: np.ndarray | None
+
+    @classmethod
+    def of(cls, ev: pd.DataFrame) -> _Events:
+        sides = ("pickup_side", "receive_side", "place_side")
+        times = ("appear_time", "pickup_time", "receive_time", "place_time", "release_time")
+        return cls(
+            {
+                c: ev[c].astype("string").to_numpy(dtype=object, na_value=None)
+                for c in sides
+                if c in ev.columns
+            },
+            {c: ev[c].to_numpy(dtype=float, na_value=np.nan) for c in times if c in ev.columns},
+            ev["color"].to_numpy(dtype=object) if "color" in ev.columns else None,
+        )
+
+
 def hand_movements(
     dataset: object, participants: list[str], arrival_tolerance_m: float
 ) -> Movements:
@@ -141,9 +164,10 @@ def hand_movements(
     for blk in dataset.blocks.itertuples(index=False):
         key = (str(blk.session_id), int(blk.block))
         fr = by_block.get(key)
-        ev = ev_by_block.get(key)
-        if fr is None or ev is None:
+        block_events = ev_by_block.get(key)
+        if fr is None or block_events is None:
             continue
+        ev = _Events.of(block_events)
         disc = _track(fr[fr["point"] == "disc"])
         hands = {side: _track(fr[fr["point"] == f"hand_{side}"]) for side in SIDES}
         for side in SIDES:
@@ -217,7 +241,7 @@ def _describe(
     lo: int,
     hi: int,
     side: str,
-    ev: pd.DataFrame,
+    ev: _Events,
     disc: tuple[np.ndarray, np.ndarray, np.ndarray],
     targets: dict[str, tuple[float, float]],
     tolerance: float,
@@ -230,8 +254,8 @@ def _describe(
         ends_at_disc |= _ends_at(ev, side_col, time_col, side, t_end, slack).size > 0
     placed = _ends_at(ev, "place_side", "place_time", side, t_end, slack)
     color = None
-    if placed.size and "color" in ev.columns:
-        value = ev["color"].iloc[int(placed[0])]
+    if placed.size and ev.color is not None:
+        value = ev.color[int(placed[0])]
         color = value if isinstance(value, str) and value in targets else None
     if ends_at_disc and disc[0].size:
         gx = float(np.interp(t_end, disc[0], disc[1]))
@@ -272,24 +296,22 @@ def _distance_at(
 
 
 def _ends_at(
-    ev: pd.DataFrame, side_col: str, time_col: str, side: str, t_end: float, slack: float
+    ev: _Events, side_col: str, time_col: str, side: str, t_end: float, slack: float
 ) -> np.ndarray:
     """Rows of ``ev`` whose event of this side lies within ``slack`` of ``t_end``."""
-    if side_col not in ev.columns or time_col not in ev.columns:
+    if side_col not in ev.side or time_col not in ev.time:
         return np.empty(0, dtype=np.int64)
-    mine = ev[side_col].astype("string").to_numpy(dtype=object, na_value=None) == side
-    times = ev[time_col].to_numpy(dtype=float, na_value=np.nan)
-    return np.flatnonzero(mine & (np.abs(times - t_end) <= slack))
+    mine = ev.side[side_col] == side
+    return np.flatnonzero(mine & (np.abs(ev.time[time_col] - t_end) <= slack))
 
 
-def _trigger(t_onset: float, still_since: float, side: str, ev: pd.DataFrame) -> float:
+def _trigger(t_onset: float, still_since: float, side: str, ev: _Events) -> float:
     """The latest disc appearance or coactor release while the hand stood still before
     ``t_onset``, else NaN."""
-    candidates = [ev["appear_time"].to_numpy(dtype=float, na_value=np.nan)]
-    if "release_time" in ev.columns and "pickup_side" in ev.columns:
-        other = ev["pickup_side"].astype("string").to_numpy(dtype=object, na_value=None) != side
-        rel = ev["release_time"].to_numpy(dtype=float, na_value=np.nan)
-        candidates.append(np.where(other, rel, np.nan))
+    candidates = [ev.time["appear_time"]]
+    if "release_time" in ev.time and "pickup_side" in ev.side:
+        other = ev.side["pickup_side"] != side
+        candidates.append(np.where(other, ev.time["release_time"], np.nan))
     times = np.concatenate(candidates)
     ok = np.isfinite(times) & (times >= still_since) & (times <= t_onset)
     return float(times[ok].max()) if ok.any() else float("nan")
