@@ -7,8 +7,12 @@ worker pays before its first test). Then the modules that cost the most, summed 
 tests (setup and teardown included), which is where to look when the suite slows down.
 
 The figure is meaningful on an idle machine only: another job on the cores lengthens the
-wall time, not the CPU time. Numba's cache should be warm (any earlier run of the suite);
-on a fresh clone the first run also compiles the simulator and the other compiled code.
+wall time, not the CPU time. A shared or throttled machine also runs every core slower, so
+the speed of one core is printed before and after the suite (a fixed pure-Python loop, best
+of five): the suite's time scales with it (on the 2-core development machine the loop took
+12 ms when the suite took 136 s, and 23 ms when it took 257 s). Numba's cache should be
+warm (any earlier run of the suite); on a fresh clone the first run also compiles the
+simulator and the other compiled code.
 
 Run: ``.venv/bin/python benchmarks/bench_test_suite.py [--jobs 2] [--top 15]``
 """
@@ -22,6 +26,7 @@ import resource
 import subprocess
 import sys
 import time
+import timeit
 from collections import defaultdict
 from pathlib import Path
 
@@ -48,15 +53,22 @@ def run(args: list[str]) -> tuple[float, float, str]:
     return wall, cpu, done.stdout
 
 
+def core_speed_ms() -> float:
+    """Milliseconds one core takes for a fixed pure-Python loop (best of five)."""
+    return 1000 * min(timeit.repeat("sum(range(10**6))", number=10, repeat=5)) / 10
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--jobs", type=int, default=2, help="test workers (make test: 2)")
     parser.add_argument("--top", type=int, default=15, help="costliest modules to list")
     args = parser.parse_args()
+    speed_before = core_speed_ms()
     collect_wall, collect_cpu, _ = run(["--collect-only", "-q"])
     wall, cpu, out = run(
         ["-n", str(args.jobs), "--dist", "worksteal", "-q", "--durations=0", "-rs"]
     )
+    speed_after = core_speed_ms()
     modules: dict[str, float] = defaultdict(float)
     for line in out.splitlines():
         match = DURATION.match(line.strip())
@@ -67,6 +79,9 @@ def main() -> None:
     print(f"{'baseline: pytest --collect-only':32}{collect_wall:9.1f}{collect_cpu:9.1f}")
     print(f"{f'make test (-n {args.jobs})':32}{wall:9.1f}{cpu:9.1f}   target <= {TARGET_S:.0f} s")
     print(*summary)
+    print(
+        f"one core: sum(range(10**6)) in {speed_before:.1f} ms before, {speed_after:.1f} ms after"
+    )
     total = sum(modules.values())
     print(f"\ncostliest modules (seconds summed over their tests, {total:.0f} s in all):")
     for name, seconds in sorted(modules.items(), key=lambda kv: -kv[1])[: args.top]:
