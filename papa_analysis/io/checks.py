@@ -448,12 +448,14 @@ def _dangling(
     df: pd.DataFrame, cols: list[str], target: pd.DataFrame, ref: list[str]
 ) -> np.ndarray:
     """Rows of ``df`` whose key is absent from ``target``; looks up each distinct key once."""
-    has_na = df[cols].isna().any(axis=1).to_numpy()
+    # column by column: selecting the key columns of a table of frames as one DataFrame
+    # copies them, which took most of this check's time
+    has_na = np.logical_or.reduce([df[c].isna().to_numpy() for c in cols])
     codes, _ = pd.factorize(_group_codes(df, cols))
     first = np.full(codes.max() + 1 if codes.size else 0, -1, dtype=np.int64)
     first[codes[::-1]] = np.arange(len(codes) - 1, -1, -1)
-    distinct = pd.MultiIndex.from_frame(df.iloc[first][cols].astype(object))
-    present = distinct.isin(pd.MultiIndex.from_frame(target[ref].astype(object)))
+    distinct = pd.MultiIndex.from_arrays([df[c].iloc[first].astype(object) for c in cols])
+    present = distinct.isin(pd.MultiIndex.from_arrays([target[c].astype(object) for c in ref]))
     return ~present[codes] & ~has_na
 
 
