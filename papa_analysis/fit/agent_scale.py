@@ -7,11 +7,11 @@ make PAPA behave like the data. Here the estimate is the parameter value that, p
 simulator's continuous decision process, reproduces the data's *auxiliary statistics*:
 
 - pick-up: a logistic regression of the choice (side A picks up) on the drive covariate
-  ``Delta = delta_A d_A / R_A - delta_B d_B / R_B`` at the disc's appearance and on the
-  previous pick-up of the block (+1 side A, -1 side B, 0 none); the statistic is the
-  *hysteresis width* ``b_prev / |b_Delta|``, the shift of the drive that a previous choice
-  is worth (the bistable band of equation 5 is ``|sigma Delta| < 0.385``, so it scales as
-  ``1 / sigma``);
+  ``Delta = delta_A d_A / R_A - delta_B d_B / R_B`` from the hands' distances to the disc
+  0.35 s and 0.5 s after it appeared (:data:`PICKUP_DELAYS_S`) and on the previous pick-up
+  of the block (+1 side A, -1 side B, 0 none); the statistics are ``log(-b_Delta)`` at
+  either delay: how steeply the choice follows the hands, which grows with sigma (the
+  drive noise is a fixed share of ``sigma Delta``);
 - pass: the same regression of the holder's choice on ``d_gs / R_s`` and on its previous
   pass decision; the statistics are the *threshold* ``-b_0 / b_v`` (where the holder passes
   half the time: ``sigma_s``), the hysteresis width ``b_prev / b_v`` (``~ 1 / delta_s``)
