@@ -84,9 +84,13 @@ class ModelCheck:
 
 
 def _replicate(item: tuple[Any, ...]) -> pd.DataFrame:
-    design, actors, seed, config, report_seed, r = item
+    design, actors, seed, config, r = item
     study = twin_study(design, actors, seed, config=config, name=f"{design.name}-twins-{r + 1}")
-    return report_statistics(study, random_state=report_seed).assign(replicate=r)
+    # The analyses' own seed, drawn from the replicate's: with one seed for every twin, the
+    # twins (one design, so as many rows) would share their tree folds, and the spread of a
+    # cross-validated accuracy would leave out the folds' share, which the observed value has.
+    analyses_seed = int(seed.generate_state(1)[0])
+    return report_statistics(study, random_state=analyses_seed).assign(replicate=r)
 
 
 def check_model(
@@ -117,8 +121,9 @@ def check_model(
         Root seed of the twin studies: replicate ``r`` is replicate ``r`` of
         :func:`~papa_analysis.simulate.simulate_twins` with the same seed.
     report_seed : int, default 0
-        The analyses' seed (gap statistic, tree folds), the same for the study and its
-        twins, as ``papa report --seed``.
+        The seed of the study's own analyses (gap statistic, tree folds), as ``papa report
+        --seed``. Each twin's analyses draw their seed from the replicate's, so that the
+        twins' spread holds the analyses' randomness as the observed value does.
     config : StudyConfig, optional
         Protocol (timing, decision mode) and geometry of the twin studies.
     level : float
@@ -159,7 +164,7 @@ def check_model(
     design = study_design(dataset)
     design.casts(actors)  # every participant has a twin: refuse before simulating
     work = [
-        (design, actors, seed, config, report_seed, r)
+        (design, actors, seed, config, r)
         for r, seed in enumerate(spawn_seeds(random_state, replicates))
     ]
     simulated = pd.concat(

@@ -37,7 +37,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--report-seed",
         type=int,
         default=0,
-        help="seed of the analyses (gap statistic, tree folds), as papa report --seed (default 0)",
+        help="seed of the study's own analyses (gap statistic, tree folds), as papa report "
+        "--seed (default 0); each twin draws its own from --seed",
     )
     parser.add_argument(
         "--out",

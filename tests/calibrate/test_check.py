@@ -55,6 +55,27 @@ def test_replicates_do_not_depend_on_their_number_nor_the_workers(tiny_study, tr
         check_model(tiny_study, true_actors, replicates=2, observed=observed.drop(columns="unit"))
 
 
+def test_each_twin_draws_its_own_analysis_seed(tiny_study, true_actors, monkeypatch):
+    """The study's analyses use report_seed; every twin's use a seed of its own, so the
+    twins' spread of a cross-validated accuracy holds the folds' share as the observed
+    value's does (one seed for all: one design, so the same folds for every twin)."""
+    import papa_analysis.calibrate.check as check
+
+    seeds = []
+
+    def recorded(dataset, *, random_state):
+        seeds.append((dataset.meta.name, random_state))
+        return report_statistics(dataset, random_state=random_state)
+
+    monkeypatch.setattr(check, "report_statistics", recorded)
+    check.check_model(
+        tiny_study, true_actors, replicates=3, random_state=2, report_seed=7, config=TINY
+    )
+    twins = [seed for name, seed in seeds if "twins" in name]
+    assert [seed for name, seed in seeds if "twins" not in name] == [7]
+    assert len(twins) == 3 and len(set(twins)) == 3 and 7 not in twins
+
+
 def _stats(values, group="g"):
     return pd.DataFrame(
         {"section": "s", "statistic": "x", "group": group, "value": values, "unit": "m", "note": ""}
