@@ -605,7 +605,7 @@ def _value(value: Any) -> str:
     if isinstance(value, float):
         if not math.isfinite(value):
             raise InputError(f"write_actors: cannot write the non-finite number {value!r}")
-        return repr(value)
+        return repr(float(value))  # a NumPy float prints as np.float64(...)
     if isinstance(value, str):
         return json.dumps(value)  # JSON string escapes are valid TOML basic-string escapes
     if isinstance(value, list | tuple):

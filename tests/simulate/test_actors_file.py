@@ -38,6 +38,15 @@ def test_round_trip_keeps_every_parameter(actors, tmp_path):
     assert actors_toml(back) == path.read_text()
 
 
+def test_numpy_numbers_are_written_as_numbers(actors, tmp_path):
+    # a fit's estimates are often NumPy floats: the file must still be TOML
+    pid, actor = next(iter(actors.participants.items()))
+    offset = (np.float64(0.015), np.float64(-0.004))
+    numpy = Actors.of({**actors.participants, pid: replace(actor, pass_offset_m=offset)})
+    back = read_actors(write_actors(numpy, tmp_path / "actors.toml"))
+    assert back.participants[pid].pass_offset_m == pytest.approx((0.015, -0.004))
+
+
 def test_population_is_over_the_humans_only(actors):
     humans = [a for a in actors.participants.values() if a.kind == "human"]
     assert actors.population.n_participants == len(humans) == 5
