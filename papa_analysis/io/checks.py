@@ -172,9 +172,10 @@ def _plain_numbers(raw: pd.Series, missing: np.ndarray) -> pd.Series | None:
 
     Arrow parses a column of text (as a CSV file is read) some twenty times faster than
     ``pandas.to_numeric``, and gives the same numbers wherever it accepts the text. It
-    refuses anything else (padding, decimal commas, units), and a value of text "nan" must be
-    reported rather than read as missing, so for those columns None sends the caller to the
-    judgement of each value.
+    refuses anything else (padding, decimal commas, units), and it reads every spelling of
+    not-a-number ("NAN") as one, where only the schema's missing values ("nan", "NaN", "NA",
+    "") may be missing: for those columns None sends the caller to the judgement of each
+    value, which reports them.
     """
     if not isinstance(raw.array, pd.arrays.ArrowStringArray):
         return None
